@@ -1,0 +1,261 @@
+//! Modal analysis at one speed: complex eigenvalues, frequencies, damping, whirl and mode kind.
+
+use faer::{c64, Mat};
+use serde::Serialize;
+
+use crate::assembly::{Dof, DofGroup, DofMap, RotorSystem};
+use crate::error::Result;
+use crate::linalg::eig::dense_quadratic_eigen;
+
+/// Direction of whirl of a lateral mode relative to the spin (+z, x toward y).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Whirl {
+    /// Every node whirls with the spin.
+    Forward,
+    /// Every node whirls against the spin.
+    Backward,
+    /// Nodes disagree, or the mode has no lateral motion (torsional and axial modes).
+    Mixed,
+}
+
+/// What kind of motion dominates a mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModeKind {
+    /// Bending of the shaft.
+    Lateral,
+    /// Twist about the spin axis.
+    Torsional,
+    /// Motion along the spin axis.
+    Axial,
+    /// Blade-dominated.
+    Blade,
+    /// No group holds 90 % of the kinetic energy.
+    Coupled,
+}
+
+/// One mode at one speed.
+#[derive(Debug, Clone, Serialize)]
+pub struct Mode {
+    /// Real part of the eigenvalue λ, 1/s.
+    pub eigenvalue_re: f64,
+    /// Imaginary part of the eigenvalue λ, rad/s.
+    pub eigenvalue_im: f64,
+    /// Natural frequency |λ|, rad/s.
+    pub natural_frequency_rad_s: f64,
+    /// Damped frequency Im λ, rad/s.
+    pub damped_frequency_rad_s: f64,
+    /// Damping ratio ζ = −Re λ / |λ|.
+    pub damping_ratio: f64,
+    /// Logarithmic decrement δ = 2πζ/√(1−ζ²).
+    pub log_dec: f64,
+    /// Whirl direction.
+    pub whirl: Whirl,
+    /// Dominant motion.
+    pub kind: ModeKind,
+    /// A rigid-body (zero-frequency) mode.
+    pub rigid_body: bool,
+    /// Displacement shape (global DOF order), largest component scaled to 1.
+    #[serde(skip)]
+    pub shape: Vec<c64>,
+}
+
+/// All modes at one speed, sorted by natural frequency (rigid-body modes first).
+#[derive(Debug, Clone, Serialize)]
+pub struct ModalResult {
+    /// Rotor speed, rad/s.
+    pub speed_rad_s: f64,
+    /// The modes.
+    pub modes: Vec<Mode>,
+}
+
+/// Options of [`modal`].
+#[derive(Debug, Clone, Default)]
+pub struct ModalOptions {
+    /// Keep only the lowest `n` modes (after rigid-body modes); `None` keeps all.
+    pub n_modes: Option<usize>,
+}
+
+/// Kinetic-energy fractions of a shape in the lateral, torsion and axial groups.
+fn group_fractions(shape: &[c64], groups: &[DofGroup], mdiag: &[f64]) -> [f64; 3] {
+    let mut e = [0.0; 3];
+    for ((x, g), m) in shape.iter().zip(groups).zip(mdiag) {
+        let v = m * x.norm_sqr();
+        match g {
+            DofGroup::Lateral => e[0] += v,
+            DofGroup::Torsion => e[1] += v,
+            DofGroup::Axial => e[2] += v,
+        }
+    }
+    let s: f64 = e.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+    [e[0] / s, e[1] / s, e[2] / s]
+}
+
+/// Kind of a shape from its energy fractions.
+fn kind_of(f: [f64; 3]) -> ModeKind {
+    let (i, v) = f
+        .iter()
+        .enumerate()
+        .fold((0, -1.0), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
+    if v < 0.9 {
+        return ModeKind::Coupled;
+    }
+    [ModeKind::Lateral, ModeKind::Torsional, ModeKind::Axial][i]
+}
+
+/// Whirl of one node from its complex x and y amplitudes: +1 forward, −1 backward, 0 planar.
+pub fn node_whirl(x: c64, y: c64) -> f64 {
+    let a = x.norm_sqr() + y.norm_sqr();
+    if a == 0.0 {
+        return 0.0;
+    }
+    // Orbit x = Re(X e^{iωt}), y = Re(Y e^{iωt}) turns x→y (forward) when Im(X Ȳ) > 0.
+    let s = 2.0 * (x * y.conj()).im / a;
+    if s > 1e-6 {
+        1.0
+    } else if s < -1e-6 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// Whirl of a mode from the nodes whose orbit exceeds 1 % of the largest.
+pub fn whirl_of(shape: &[c64], dofs: &DofMap) -> Whirl {
+    let pairs: Vec<(c64, c64)> = (0..dofs.n_nodes())
+        .filter_map(|n| Some((shape[dofs.get(n, Dof::X)?], shape[dofs.get(n, Dof::Y)?])))
+        .collect();
+    let amax = pairs
+        .iter()
+        .map(|(x, y)| x.norm_sqr() + y.norm_sqr())
+        .fold(0.0, f64::max);
+    if amax == 0.0 {
+        return Whirl::Mixed;
+    }
+    let (mut fwd, mut bwd) = (0, 0);
+    for (x, y) in pairs {
+        if x.norm_sqr() + y.norm_sqr() < 1e-4 * amax {
+            continue;
+        }
+        let w = node_whirl(x, y);
+        if w > 0.0 {
+            fwd += 1;
+        } else if w < 0.0 {
+            bwd += 1;
+        }
+    }
+    match (fwd, bwd) {
+        (f, 0) if f > 0 => Whirl::Forward,
+        (0, b) if b > 0 => Whirl::Backward,
+        _ => Whirl::Mixed,
+    }
+}
+
+/// Scales a shape so that its largest component is 1.
+pub fn normalize_shape(shape: &mut [c64]) {
+    let (mut imax, mut vmax) = (0, 0.0);
+    for (i, x) in shape.iter().enumerate() {
+        if x.norm() > vmax {
+            vmax = x.norm();
+            imax = i;
+        }
+    }
+    if vmax > 0.0 {
+        let s = shape[imax];
+        for x in shape.iter_mut() {
+            *x /= s;
+        }
+    }
+}
+
+/// Builds a [`Mode`] from an eigenpair.
+pub fn make_mode(lambda: c64, mut shape: Vec<c64>, rigid: bool, dofs: &DofMap, groups: &[DofGroup], mdiag: &[f64]) -> Mode {
+    normalize_shape(&mut shape);
+    let kind = kind_of(group_fractions(&shape, groups, mdiag));
+    let whirl = match kind {
+        ModeKind::Lateral | ModeKind::Coupled | ModeKind::Blade => whirl_of(&shape, dofs),
+        _ => Whirl::Mixed,
+    };
+    let (wn, wd, zeta, logdec) = if rigid {
+        (0.0, 0.0, 0.0, 0.0)
+    } else {
+        let wn = lambda.norm();
+        let zeta = -lambda.re / wn;
+        (wn, lambda.im, zeta, -2.0 * std::f64::consts::PI * lambda.re / lambda.im)
+    };
+    Mode {
+        eigenvalue_re: if rigid { 0.0 } else { lambda.re },
+        eigenvalue_im: if rigid { 0.0 } else { lambda.im },
+        natural_frequency_rad_s: wn,
+        damped_frequency_rad_s: wd,
+        damping_ratio: zeta,
+        log_dec: logdec,
+        whirl,
+        kind,
+        rigid_body: rigid,
+        shape,
+    }
+}
+
+/// A frequency scale of the system: √(max K_ii / M_ii).
+pub fn frequency_scale(m: &Mat<f64>, k: &Mat<f64>) -> f64 {
+    (0..m.nrows())
+        .filter(|&i| m[(i, i)] > 0.0)
+        .map(|i| (k[(i, i)].abs() / m[(i, i)]).sqrt())
+        .fold(0.0, f64::max)
+        .max(1.0)
+}
+
+/// Modes of the system at rotor speed `speed` (rad/s).
+pub fn modal(sys: &RotorSystem, speed: f64, opts: &ModalOptions) -> Result<ModalResult> {
+    let mats = sys.matrices_at(speed);
+    let n = sys.n();
+    let mut d = mats.c.clone();
+    for i in 0..n {
+        for j in 0..n {
+            d[(i, j)] += speed * mats.g[(i, j)];
+        }
+    }
+    let eig = dense_quadratic_eigen(&mats.m, &d, &mats.k)?;
+    let scale = frequency_scale(&mats.m, &mats.k);
+    let rigid_tol = 1e-6 * scale;
+    let groups = sys.dofs.groups();
+    let mdiag: Vec<f64> = (0..n).map(|i| mats.m[(i, i)]).collect();
+    let mut rigid = Vec::new();
+    let mut osc = Vec::new();
+    for (j, &lam) in eig.values.iter().enumerate() {
+        if lam.norm() < rigid_tol {
+            rigid.push(j);
+        } else if lam.im > 1e-9 * scale {
+            osc.push(j);
+        }
+    }
+    let column = |j: usize| -> Vec<c64> { (0..n).map(|i| eig.vectors[(i, j)]).collect() };
+    // A zero eigenvalue of the second-order system is double in the first-order form.
+    rigid.sort_by(|&a, &b| eig.values[b].im.total_cmp(&eig.values[a].im));
+    let n_rigid = rigid.len().div_ceil(2);
+    let mut modes: Vec<Mode> = rigid[..n_rigid]
+        .iter()
+        .map(|&j| make_mode(eig.values[j], column(j), true, &sys.dofs, &groups, &mdiag))
+        .collect();
+    osc.sort_by(|&a, &b| eig.values[a].norm().total_cmp(&eig.values[b].norm()));
+    if let Some(k) = opts.n_modes {
+        osc.truncate(k);
+    }
+    modes.extend(
+        osc.iter()
+            .map(|&j| make_mode(eig.values[j], column(j), false, &sys.dofs, &groups, &mdiag)),
+    );
+    Ok(ModalResult {
+        speed_rad_s: speed,
+        modes,
+    })
+}
+
+impl ModalResult {
+    /// The modes that are not rigid-body modes.
+    pub fn flexible(&self) -> impl Iterator<Item = &Mode> {
+        self.modes.iter().filter(|m| !m.rigid_body)
+    }
+}

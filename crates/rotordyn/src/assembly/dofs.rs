@@ -1,0 +1,178 @@
+//! Map from (node, local DOF) to global equation index.
+
+use serde::Serialize;
+
+use crate::model::Model;
+
+/// A local degree of freedom of a node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Dof {
+    /// Lateral displacement x.
+    X = 0,
+    /// Lateral displacement y.
+    Y = 1,
+    /// Axial displacement z.
+    Z = 2,
+    /// Bending rotation about x.
+    Rx = 3,
+    /// Bending rotation about y.
+    Ry = 4,
+    /// Torsional rotation about the spin axis z.
+    Rz = 5,
+}
+
+/// The group a DOF belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DofGroup {
+    /// x, y, rx, ry.
+    Lateral,
+    /// rz.
+    Torsion,
+    /// z.
+    Axial,
+}
+
+impl Dof {
+    /// All six in local order.
+    pub const ALL: [Dof; 6] = [Dof::X, Dof::Y, Dof::Z, Dof::Rx, Dof::Ry, Dof::Rz];
+
+    /// The group of this DOF.
+    pub fn group(self) -> DofGroup {
+        match self {
+            Dof::X | Dof::Y | Dof::Rx | Dof::Ry => DofGroup::Lateral,
+            Dof::Rz => DofGroup::Torsion,
+            Dof::Z => DofGroup::Axial,
+        }
+    }
+
+    /// Short name as printed in tables.
+    pub fn name(self) -> &'static str {
+        ["x", "y", "z", "rx", "ry", "rz"][self as usize]
+    }
+}
+
+/// Global numbering of the model's degrees of freedom, node by node (banded order).
+#[derive(Debug, Clone, Serialize)]
+pub struct DofMap {
+    index: Vec<[Option<usize>; 6]>,
+    /// Node ids in equation order.
+    order: Vec<usize>,
+    n: usize,
+    n_shaft_nodes: usize,
+    /// Axial position of shaft nodes, m.
+    pub node_z: Vec<f64>,
+}
+
+impl DofMap {
+    /// Numbers the DOFs of a (validated) model; support nodes follow the shaft node they connect to.
+    pub fn new(model: &Model) -> DofMap {
+        let ns = model.n_shaft_nodes();
+        let supports = model.support_nodes();
+        let max_node = supports.iter().copied().max().map_or(ns, |m| m + 1).max(ns);
+        // Anchor each support node to the lowest shaft node reachable through bearings.
+        let mut anchor: Vec<usize> = (0..max_node).collect();
+        for _ in 0..supports.len() + 1 {
+            for b in &model.bearings {
+                if let Some(l) = b.link {
+                    let (a, c) = (anchor[b.node], anchor[l]);
+                    let m = a.min(c);
+                    anchor[b.node] = m;
+                    anchor[l] = m;
+                }
+            }
+        }
+        let mut order: Vec<usize> = (0..ns).chain(supports.iter().copied()).collect();
+        order.sort_by_key(|&n| (anchor[n].min(ns.saturating_sub(1)), n >= ns, n));
+        let mut index = vec![[None; 6]; max_node];
+        let mut n = 0;
+        for &node in &order {
+            for d in Dof::ALL {
+                let on = if node < ns {
+                    match d.group() {
+                        DofGroup::Lateral => model.dofs.lateral,
+                        DofGroup::Torsion => model.dofs.torsion,
+                        DofGroup::Axial => model.dofs.axial,
+                    }
+                } else {
+                    matches!(d, Dof::X | Dof::Y)
+                };
+                if on {
+                    index[node][d as usize] = Some(n);
+                    n += 1;
+                }
+            }
+        }
+        DofMap {
+            index,
+            order,
+            n,
+            n_shaft_nodes: ns,
+            node_z: model.node_positions(),
+        }
+    }
+
+    /// Number of global DOFs.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// True when there are no DOFs.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// Number of shaft nodes.
+    pub fn n_shaft_nodes(&self) -> usize {
+        self.n_shaft_nodes
+    }
+
+    /// Number of node slots (shaft and support node ids).
+    pub fn n_nodes(&self) -> usize {
+        self.index.len()
+    }
+
+    /// Global index of a node's DOF, if kept.
+    pub fn get(&self, node: usize, dof: Dof) -> Option<usize> {
+        self.index.get(node).and_then(|d| d[dof as usize])
+    }
+
+    /// Node and local DOF of a global index.
+    pub fn describe(&self, global: usize) -> Option<(usize, Dof)> {
+        for &node in &self.order {
+            for d in Dof::ALL {
+                if self.index[node][d as usize] == Some(global) {
+                    return Some((node, d));
+                }
+            }
+        }
+        None
+    }
+
+    /// Group of every global DOF, in equation order.
+    pub fn groups(&self) -> Vec<DofGroup> {
+        let mut g = vec![DofGroup::Lateral; self.n];
+        for node in &self.order {
+            for d in Dof::ALL {
+                if let Some(i) = self.index[*node][d as usize] {
+                    g[i] = d.group();
+                }
+            }
+        }
+        g
+    }
+
+    /// Global indices of a two-node element's 12 local DOFs (None where dropped).
+    pub fn element(&self, left: usize, right: usize) -> [Option<usize>; 12] {
+        let mut out = [None; 12];
+        out[..6].copy_from_slice(&self.index[left]);
+        out[6..].copy_from_slice(&self.index[right]);
+        out
+    }
+
+    /// Global indices of one node's 6 local DOFs.
+    pub fn node(&self, node: usize) -> [Option<usize>; 6] {
+        self.index[node]
+    }
+}

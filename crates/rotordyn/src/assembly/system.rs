@@ -1,0 +1,188 @@
+//! The assembled linear system M q̈ + (C + Ω G) q̇ + K q = f of a model.
+
+use faer::Mat;
+
+use super::dofs::{Dof, DofMap};
+use crate::elements::bearing::{stamp, BearingCoefficients};
+use crate::elements::disk::{disk_matrices, point_mass_matrix};
+use crate::elements::shaft::shaft_matrices;
+use crate::error::{Error, Result};
+use crate::model::{Bearing, Model};
+
+/// Global matrices at one speed.
+#[derive(Debug, Clone)]
+pub struct SystemMatrices {
+    /// Mass, including bearing added mass.
+    pub m: Mat<f64>,
+    /// Damping, without the gyroscopic part.
+    pub c: Mat<f64>,
+    /// Gyroscopic matrix (to be multiplied by Ω).
+    pub g: Mat<f64>,
+    /// Stiffness, including bearings (not symmetric with cross-coupling).
+    pub k: Mat<f64>,
+}
+
+/// A bearing with its global DOF indices.
+#[derive(Debug, Clone)]
+struct BearingStamp {
+    node: [usize; 2],
+    link: Option<[usize; 2]>,
+    bearing: Bearing,
+}
+
+/// A model assembled once: speed-independent matrices plus bearings evaluated per speed.
+#[derive(Debug, Clone)]
+pub struct RotorSystem {
+    /// The DOF numbering.
+    pub dofs: DofMap,
+    /// Speed-independent mass (shaft, disks, point masses).
+    pub m0: Mat<f64>,
+    /// Speed-independent stiffness (shaft).
+    pub k0: Mat<f64>,
+    /// Speed-independent damping (proportional shaft damping).
+    pub c0: Mat<f64>,
+    /// Gyroscopic matrix.
+    pub g: Mat<f64>,
+    bearings: Vec<BearingStamp>,
+}
+
+fn lateral_pair(dofs: &DofMap, node: usize) -> Option<[usize; 2]> {
+    Some([dofs.get(node, Dof::X)?, dofs.get(node, Dof::Y)?])
+}
+
+impl RotorSystem {
+    /// Assembles a validated model.
+    pub fn assemble(model: &Model) -> Result<RotorSystem> {
+        let dofs = DofMap::new(model);
+        let n = dofs.len();
+        if n == 0 {
+            return Err(Error::Argument("model has no degrees of freedom".into()));
+        }
+        let mut m0 = Mat::<f64>::zeros(n, n);
+        let mut k0 = Mat::<f64>::zeros(n, n);
+        let mut g = Mat::<f64>::zeros(n, n);
+        let mut ms = Mat::<f64>::zeros(n, n);
+        for e in &model.shaft {
+            let em = shaft_matrices(e);
+            let idx = dofs.element(e.node, e.node + 1);
+            for a in 0..12 {
+                let Some(i) = idx[a] else { continue };
+                for b in 0..12 {
+                    let Some(j) = idx[b] else { continue };
+                    m0[(i, j)] += em.m[a][b];
+                    ms[(i, j)] += em.m[a][b];
+                    k0[(i, j)] += em.k[a][b];
+                    g[(i, j)] += em.g[a][b];
+                }
+            }
+        }
+        let mut c0 = Mat::<f64>::zeros(n, n);
+        let pd = model.damping;
+        if pd.alpha != 0.0 || pd.beta != 0.0 {
+            for i in 0..n {
+                for j in 0..n {
+                    c0[(i, j)] = pd.alpha * ms[(i, j)] + pd.beta * k0[(i, j)];
+                }
+            }
+        }
+        let mut add_node = |node: usize, mm: &[[f64; 6]; 6], gg: Option<&[[f64; 6]; 6]>| {
+            let idx = dofs.node(node);
+            for a in 0..6 {
+                let Some(i) = idx[a] else { continue };
+                for b in 0..6 {
+                    let Some(j) = idx[b] else { continue };
+                    m0[(i, j)] += mm[a][b];
+                    if let Some(gg) = gg {
+                        g[(i, j)] += gg[a][b];
+                    }
+                }
+            }
+        };
+        for d in &model.disks {
+            let (mm, gg) = disk_matrices(d);
+            add_node(d.node, &mm, Some(&gg));
+        }
+        for p in &model.point_masses {
+            add_node(p.node, &point_mass_matrix(p), None);
+        }
+        let mut bearings = Vec::new();
+        for b in &model.bearings {
+            let node = lateral_pair(&dofs, b.node).ok_or_else(|| {
+                Error::Argument(format!(
+                    "bearing '{}' at node {} needs lateral DOFs, which the model switched off",
+                    b.tag, b.node
+                ))
+            })?;
+            let link = match b.link {
+                Some(l) => Some(lateral_pair(&dofs, l).ok_or_else(|| {
+                    Error::Argument(format!("bearing '{}': link node {l} has no lateral DOFs", b.tag))
+                })?),
+                None => None,
+            };
+            bearings.push(BearingStamp {
+                node,
+                link,
+                bearing: b.clone(),
+            });
+        }
+        Ok(RotorSystem {
+            dofs,
+            m0,
+            k0,
+            c0,
+            g,
+            bearings,
+        })
+    }
+
+    /// Number of DOFs.
+    pub fn n(&self) -> usize {
+        self.dofs.len()
+    }
+
+    /// Adds the bearings' coefficients at `speed` into M, C and K (scaled by `scale`).
+    fn add_bearings(&self, speed: f64, m: &mut Mat<f64>, c: &mut Mat<f64>, k: &mut Mat<f64>) {
+        for s in &self.bearings {
+            let bc = BearingCoefficients::of(&s.bearing, speed);
+            stamp(&bc.k, s.node, s.link, &mut |i, j, v| k[(i, j)] += v);
+            stamp(&bc.c, s.node, s.link, &mut |i, j, v| c[(i, j)] += v);
+            stamp(&bc.m, s.node, s.link, &mut |i, j, v| m[(i, j)] += v);
+        }
+    }
+
+    /// Global M, C, G, K at rotor speed `speed` (rad/s).
+    pub fn matrices_at(&self, speed: f64) -> SystemMatrices {
+        let mut m = self.m0.clone();
+        let mut c = self.c0.clone();
+        let mut k = self.k0.clone();
+        self.add_bearings(speed, &mut m, &mut c, &mut k);
+        SystemMatrices {
+            m,
+            c,
+            g: self.g.clone(),
+            k,
+        }
+    }
+
+    /// The same system with every bearing (not seals or supports) replaced by an isotropic
+    /// spring `k` without damping or cross-coupling, for the undamped critical speed map.
+    pub fn with_bearing_stiffness(&self, k: f64) -> RotorSystem {
+        let mut s = self.clone();
+        for st in &mut s.bearings {
+            if st.bearing.kind == crate::model::BearingKind::Bearing {
+                let mut b = Bearing::isotropic(st.bearing.node, k, 0.0, &st.bearing.tag);
+                b.link = st.bearing.link;
+                st.bearing = b;
+            }
+        }
+        s
+    }
+
+}
+
+impl RotorSystem {
+    /// The bearing models, in model order.
+    pub fn bearing_models(&self) -> impl Iterator<Item = &Bearing> {
+        self.bearings.iter().map(|s| &s.bearing)
+    }
+}

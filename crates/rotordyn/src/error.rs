@@ -1,0 +1,62 @@
+//! Error type shared by the library.
+
+use std::path::PathBuf;
+
+/// Every failure the library reports: bad input, failed numerics or I/O.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A model file could not be read.
+    #[error("{path}: cannot read: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A model file is not valid TOML or has the wrong shape.
+    #[error("{path}: {message}")]
+    Parse {
+        /// The file (or `<string>` for in-memory text).
+        path: String,
+        /// What is wrong, with line information where available.
+        message: String,
+    },
+    /// A value in the model is out of its allowed range or refers to something missing.
+    #[error("{location}: {field} = {value}: {allowed}")]
+    Invalid {
+        /// File and element, e.g. `rotor.toml: shaft section 3`.
+        location: String,
+        /// The offending field.
+        field: String,
+        /// The value found.
+        value: String,
+        /// What is allowed instead.
+        allowed: String,
+    },
+    /// An argument to an analysis is out of range.
+    #[error("{0}")]
+    Argument(String),
+    /// A numerical method failed.
+    #[error("numerical failure: {0}")]
+    Numerical(String),
+}
+
+/// Result alias for the library.
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    /// Builds an [`Error::Invalid`].
+    pub fn invalid(
+        location: impl Into<String>,
+        field: impl Into<String>,
+        value: impl std::fmt::Display,
+        allowed: impl Into<String>,
+    ) -> Self {
+        Error::Invalid {
+            location: location.into(),
+            field: field.into(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+}

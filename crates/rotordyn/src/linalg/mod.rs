@@ -1,0 +1,3 @@
+//! Linear-algebra kernels used by the analyses.
+
+pub mod eig;

@@ -1,0 +1,60 @@
+//! Built-in example models.
+
+use super::{Bearing, Disk, DofSelection, Material, Model, ProportionalDamping, ShaftElement};
+
+/// Steel of Friswell et al. (2010): E = 211 GPa, G = 81.2 GPa, ρ = 7810 kg/m³.
+pub fn steel() -> Material {
+    Material {
+        name: "steel".into(),
+        e: 211e9,
+        g: 81.2e9,
+        rho: 7810.0,
+    }
+}
+
+/// A uniform solid shaft of `n` equal Timoshenko elements.
+pub fn uniform_shaft(length: f64, diameter: f64, n: usize, material: &Material) -> Vec<ShaftElement> {
+    (0..n)
+        .map(|i| ShaftElement {
+            node: i,
+            length: length / n as f64,
+            id_left: 0.0,
+            od_left: diameter,
+            id_right: 0.0,
+            od_right: diameter,
+            material: material.clone(),
+            shear: true,
+            rotary_inertia: true,
+            gyroscopic: true,
+            shear_coefficient: None,
+            tag: format!("shaft {i}"),
+        })
+        .collect()
+}
+
+/// Friswell et al. (2010) example 5.9.1: 1.5 m shaft, two disks, two isotropic bearings.
+///
+/// `elements` must be a multiple of 6 so that the disks (z = 0.5, 1.0 m) fall on nodes.
+pub fn friswell_5_9_1(elements: usize) -> Model {
+    assert!(elements % 6 == 0 && elements > 0, "elements must be a multiple of 6");
+    let steel = steel();
+    let per = elements / 6;
+    Model {
+        name: "Friswell et al. (2010) example 5.9.1".into(),
+        shaft: uniform_shaft(1.5, 0.05, elements, &steel),
+        disks: vec![
+            Disk::from_geometry(2 * per, 0.07, 0.28, 0.05, steel.rho, "disk 1"),
+            Disk::from_geometry(4 * per, 0.07, 0.35, 0.05, steel.rho, "disk 2"),
+        ],
+        point_masses: vec![],
+        bearings: vec![
+            Bearing::isotropic(0, 1e6, 0.0, "bearing 1"),
+            Bearing::isotropic(elements, 1e6, 0.0, "bearing 2"),
+        ],
+        dofs: DofSelection::default(),
+        damping: ProportionalDamping::default(),
+    }
+}
+
+/// Native TOML text of the Friswell rotor, as written by `rotordyn example friswell`.
+pub const FRISWELL_TOML: &str = include_str!("../../../../examples/friswell_5_9_1.toml");

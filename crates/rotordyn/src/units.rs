@@ -1,0 +1,148 @@
+//! Speeds and speed ranges with units, as users type them (`4000rpm`, `418.9rad/s`, `66.7hz`).
+
+use crate::error::{Error, Result};
+
+/// Unit of a rotational speed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpeedUnit {
+    /// Revolutions per minute (the default for bare numbers).
+    Rpm,
+    /// Radians per second (SI).
+    RadPerSec,
+    /// Hertz (revolutions per second).
+    Hz,
+}
+
+impl SpeedUnit {
+    /// Factor that converts a value in this unit to rad/s.
+    pub fn to_rad_s(self) -> f64 {
+        match self {
+            SpeedUnit::Rpm => std::f64::consts::PI / 30.0,
+            SpeedUnit::RadPerSec => 1.0,
+            SpeedUnit::Hz => 2.0 * std::f64::consts::PI,
+        }
+    }
+}
+
+/// rad/s → rpm.
+pub fn rad_s_to_rpm(w: f64) -> f64 {
+    w * 30.0 / std::f64::consts::PI
+}
+
+/// rpm → rad/s.
+pub fn rpm_to_rad_s(n: f64) -> f64 {
+    n * std::f64::consts::PI / 30.0
+}
+
+/// Splits `"4000rpm"` into the number and its unit, if any.
+fn split_unit(text: &str) -> Result<(f64, Option<SpeedUnit>)> {
+    let t = text.trim();
+    let lower = t.to_ascii_lowercase();
+    let (num, unit) = if let Some(n) = lower.strip_suffix("rpm") {
+        (n, Some(SpeedUnit::Rpm))
+    } else if let Some(n) = lower.strip_suffix("rad/s") {
+        (n, Some(SpeedUnit::RadPerSec))
+    } else if let Some(n) = lower.strip_suffix("hz") {
+        (n, Some(SpeedUnit::Hz))
+    } else {
+        (lower.as_str(), None)
+    };
+    let value: f64 = num.trim().parse().map_err(|_| {
+        Error::Argument(format!(
+            "speed '{text}': expected a number with an optional unit rpm, rad/s or hz (e.g. 4000rpm, 418.9rad/s, 66.7hz)"
+        ))
+    })?;
+    if !value.is_finite() || value < 0.0 {
+        return Err(Error::Argument(format!(
+            "speed '{text}': must be finite and not negative"
+        )));
+    }
+    Ok((value, unit))
+}
+
+/// Parses one speed; a bare number is rpm. Returns rad/s.
+pub fn parse_speed(text: &str) -> Result<f64> {
+    let (v, u) = split_unit(text)?;
+    Ok(v * u.unwrap_or(SpeedUnit::Rpm).to_rad_s())
+}
+
+/// Parses `FROM:TO:COUNT` (a unit on TO alone applies to FROM too). Returns rad/s values.
+pub fn parse_speed_range(text: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.len() != 3 {
+        return Err(Error::Argument(format!(
+            "speed range '{text}': expected FROM:TO:COUNT, e.g. 0:6000rpm:61"
+        )));
+    }
+    let (from, uf) = split_unit(parts[0])?;
+    let (to, ut) = split_unit(parts[1])?;
+    let count: usize = parts[2].trim().parse().map_err(|_| {
+        Error::Argument(format!(
+            "speed range '{text}': COUNT '{}' must be a whole number ≥ 1",
+            parts[2]
+        ))
+    })?;
+    if count == 0 {
+        return Err(Error::Argument(format!(
+            "speed range '{text}': COUNT must be ≥ 1"
+        )));
+    }
+    let unit_to = ut.unwrap_or(SpeedUnit::Rpm);
+    let unit_from = uf.or(ut).unwrap_or(SpeedUnit::Rpm);
+    let a = from * unit_from.to_rad_s();
+    let b = to * unit_to.to_rad_s();
+    if b < a {
+        return Err(Error::Argument(format!(
+            "speed range '{text}': TO must not be below FROM"
+        )));
+    }
+    Ok(linspace(a, b, count))
+}
+
+/// `count` evenly spaced values from `a` to `b` inclusive.
+pub fn linspace(a: f64, b: f64, count: usize) -> Vec<f64> {
+    if count == 1 {
+        return vec![a];
+    }
+    (0..count)
+        .map(|i| a + (b - a) * i as f64 / (count - 1) as f64)
+        .collect()
+}
+
+/// `count` logarithmically spaced values from `a` to `b` inclusive (both > 0).
+pub fn logspace(a: f64, b: f64, count: usize) -> Vec<f64> {
+    linspace(a.ln(), b.ln(), count)
+        .into_iter()
+        .map(f64::exp)
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn units() {
+        assert!((parse_speed("4000rpm").unwrap() - 418.879_020_478_639).abs() < 1e-9);
+        assert!((parse_speed("4000").unwrap() - 418.879_020_478_639).abs() < 1e-9);
+        assert_eq!(parse_speed("418.9rad/s").unwrap(), 418.9);
+        assert!((parse_speed("1Hz").unwrap() - 2.0 * std::f64::consts::PI).abs() < 1e-12);
+        assert!(parse_speed("fast").is_err());
+        assert!(parse_speed("-3rpm").is_err());
+    }
+
+    #[test]
+    fn ranges() {
+        let r = parse_speed_range("0rad/s:300rad/s:3").unwrap();
+        assert_eq!(r, vec![0.0, 150.0, 300.0]);
+        // A unit on TO alone applies to FROM.
+        let r = parse_speed_range("10:20rad/s:2").unwrap();
+        assert_eq!(r, vec![10.0, 20.0]);
+        let r = parse_speed_range("0:6000rpm:61").unwrap();
+        assert_eq!(r.len(), 61);
+        assert!((r[60] - rpm_to_rad_s(6000.0)).abs() < 1e-9);
+        assert!(parse_speed_range("0:10").is_err());
+        assert!(parse_speed_range("0:10:0").is_err());
+        assert!(parse_speed_range("10:0:5").is_err());
+    }
+}
