@@ -1,1 +1,130 @@
-fn main(){}
+//! `rotordyn`: command line over the rotordyn library.
+
+mod commands;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Rotordynamics of shafts, disks, bearings and blades.
+#[derive(Parser)]
+#[command(name = "rotordyn", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Output switches shared by the analyses.
+#[derive(clap::Args, Clone)]
+pub struct OutputArgs {
+    /// Print machine-readable JSON on stdout instead of tables.
+    #[arg(long)]
+    pub json: bool,
+    /// Write CSV files and SVG plots into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the built-in example (Friswell 5.9.1 rotor): modal table and Campbell diagram.
+    Demo {
+        /// Directory for the plots and CSV files.
+        #[arg(long, value_name = "DIR", default_value = "rotordyn-demo")]
+        out: PathBuf,
+    },
+    /// Write a built-in example model file (friswell).
+    Example {
+        /// Example name: friswell.
+        name: String,
+        /// Output file (default: stdout).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Read and validate a model file (native or ROSS) and print a summary.
+    Check {
+        /// Model file.
+        model: PathBuf,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Complex modes at one speed.
+    Modal {
+        /// Model file (native or ROSS).
+        model: PathBuf,
+        /// Rotor speed (rpm by default; suffixes rpm, rad/s, hz).
+        #[arg(long, default_value = "0")]
+        speed: String,
+        /// Number of modes to report (after rigid-body modes).
+        #[arg(long, default_value_t = 12)]
+        modes: usize,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// Campbell diagram with mode tracking and critical speeds.
+    Campbell {
+        /// Model file (native or ROSS).
+        model: PathBuf,
+        /// Speeds FROM:TO:COUNT, e.g. 0:6000rpm:61 (a unit on TO alone applies to FROM).
+        #[arg(long)]
+        speeds: String,
+        /// Number of mode tracks.
+        #[arg(long, default_value_t = 8)]
+        modes: usize,
+        /// Excitation orders for critical speeds, comma separated (e.g. 1,2,0.5).
+        #[arg(long, default_value = "1", value_delimiter = ',')]
+        orders: Vec<f64>,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// Undamped critical speed map: critical speeds against bearing stiffness.
+    Ucs {
+        /// Model file (native or ROSS).
+        model: PathBuf,
+        /// Stiffness range FROM:TO:COUNT in N/m, log spaced.
+        #[arg(long, default_value = "1e6:1e10:41")]
+        stiffness: String,
+        /// Number of critical speeds per stiffness.
+        #[arg(long, default_value_t = 4)]
+        modes: usize,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Demo { out } => commands::demo(&out),
+        Command::Example { name, output } => commands::example(&name, output.as_deref()),
+        Command::Check { model, json } => commands::check(&model, json),
+        Command::Modal {
+            model,
+            speed,
+            modes,
+            output,
+        } => commands::modal(&model, &speed, modes, &output),
+        Command::Campbell {
+            model,
+            speeds,
+            modes,
+            orders,
+            output,
+        } => commands::campbell(&model, &speeds, modes, &orders, &output),
+        Command::Ucs {
+            model,
+            stiffness,
+            modes,
+            output,
+        } => commands::ucs(&model, &stiffness, modes, &output),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

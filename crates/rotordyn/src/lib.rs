@@ -20,6 +20,7 @@ pub mod elements;
 pub mod error;
 pub mod linalg;
 pub mod model;
+pub mod output;
 pub mod units;
 
 pub use error::{Error, Result};

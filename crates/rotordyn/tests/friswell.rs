@@ -40,7 +40,12 @@ fn frequencies_and_whirl_at_4000_rpm() {
         (827.08, Whirl::Forward),
     ];
     for (got, want) in f.iter().zip(want) {
-        assert!((got.0 / want.0 - 1.0).abs() < TOL, "{} vs {}", got.0, want.0);
+        assert!(
+            (got.0 / want.0 - 1.0).abs() < TOL,
+            "{} vs {}",
+            got.0,
+            want.0
+        );
         assert_eq!(got.1, want.1, "whirl of the mode at {}", want.0);
     }
 }
@@ -72,7 +77,11 @@ fn campbell_tracks_and_first_critical_speed() {
         .take(6)
         .map(|m| m.natural_frequency_rad_s)
         .collect();
-    let mut ends: Vec<f64> = c.modes.iter().map(|m| *m.natural_frequency_rad_s.last().unwrap()).collect();
+    let mut ends: Vec<f64> = c
+        .modes
+        .iter()
+        .map(|m| *m.natural_frequency_rad_s.last().unwrap())
+        .collect();
     ends.sort_by(f64::total_cmp);
     assert_eq!(ends.len(), 6);
     for (a, b) in ends.iter().zip(&direct) {

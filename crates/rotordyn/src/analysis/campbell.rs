@@ -130,7 +130,11 @@ fn majority<T: Copy + PartialEq>(items: impl Iterator<Item = T>, fallback: T) ->
 }
 
 /// Campbell diagram over `speeds` (rad/s, increasing).
-pub fn campbell(sys: &RotorSystem, speeds: &[f64], opts: &CampbellOptions) -> Result<CampbellResult> {
+pub fn campbell(
+    sys: &RotorSystem,
+    speeds: &[f64],
+    opts: &CampbellOptions,
+) -> Result<CampbellResult> {
     campbell_with_progress(sys, speeds, opts, &|| {})
 }
 
@@ -184,7 +188,11 @@ pub fn campbell_with_progress(
     let mut tracks: Vec<ModeTrack> = (0..nt)
         .map(|t| {
             let ms: Vec<&Mode> = (0..speeds.len()).map(|s| flex[s][idx[t][s]]).collect();
-            let moving = speeds.iter().zip(&ms).filter(|(s, _)| **s > 0.0).map(|(_, m)| m.whirl);
+            let moving = speeds
+                .iter()
+                .zip(&ms)
+                .filter(|(s, _)| **s > 0.0)
+                .map(|(_, m)| m.whirl);
             ModeTrack {
                 kind: majority(ms.iter().map(|m| m.kind), ms[0].kind),
                 whirl: majority(moving, ms[0].whirl),
@@ -206,7 +214,14 @@ pub fn campbell_with_progress(
                 if g0 == 0.0 || (g0 > 0.0) != (g1 > 0.0) {
                     let shape = &flex[s][idx[t][s]].shape;
                     let (w, mode) = if opts.refine {
-                        refine_crossing(sys, order, (speeds[s], g0), (speeds[s + 1], g1), shape, &mo)?
+                        refine_crossing(
+                            sys,
+                            order,
+                            (speeds[s], g0),
+                            (speeds[s + 1], g1),
+                            shape,
+                            &mo,
+                        )?
                     } else {
                         let w = speeds[s] + (speeds[s + 1] - speeds[s]) * g0 / (g0 - g1);
                         (w, flex[s][idx[t][s]].clone())
@@ -254,7 +269,11 @@ fn refine_crossing(
     let mut side = 0i8;
     let mut best = None;
     for _ in 0..30 {
-        let w = if a.1 == b.1 { 0.5 * (a.0 + b.0) } else { a.0 + (b.0 - a.0) * a.1 / (a.1 - b.1) };
+        let w = if a.1 == b.1 {
+            0.5 * (a.0 + b.0)
+        } else {
+            a.0 + (b.0 - a.0) * a.1 / (a.1 - b.1)
+        };
         let m = pick(&modal(sys, w, mo)?);
         let g = m.damped_frequency_rad_s - order * w;
         let done = (b.0 - a.0).abs() < 1e-10 * w.max(1.0) || g.abs() < 1e-11 * w.max(1.0);

@@ -170,7 +170,14 @@ pub fn normalize_shape(shape: &mut [c64]) {
 }
 
 /// Builds a [`Mode`] from an eigenpair.
-pub fn make_mode(lambda: c64, mut shape: Vec<c64>, rigid: bool, dofs: &DofMap, groups: &[DofGroup], mdiag: &[f64]) -> Mode {
+pub fn make_mode(
+    lambda: c64,
+    mut shape: Vec<c64>,
+    rigid: bool,
+    dofs: &DofMap,
+    groups: &[DofGroup],
+    mdiag: &[f64],
+) -> Mode {
     normalize_shape(&mut shape);
     let kind = kind_of(group_fractions(&shape, groups, mdiag));
     let whirl = match kind {
@@ -182,7 +189,12 @@ pub fn make_mode(lambda: c64, mut shape: Vec<c64>, rigid: bool, dofs: &DofMap, g
     } else {
         let wn = lambda.norm();
         let zeta = -lambda.re / wn;
-        (wn, lambda.im, zeta, -2.0 * std::f64::consts::PI * lambda.re / lambda.im)
+        (
+            wn,
+            lambda.im,
+            zeta,
+            -2.0 * std::f64::consts::PI * lambda.re / lambda.im,
+        )
     };
     Mode {
         eigenvalue_re: if rigid { 0.0 } else { lambda.re },

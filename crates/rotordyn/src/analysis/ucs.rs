@@ -120,7 +120,9 @@ pub fn synchronous_critical_speeds(sys: &RotorSystem) -> Result<Vec<(f64, Whirl)
 pub fn ucs(sys: &RotorSystem, opts: &UcsOptions) -> Result<UcsResult> {
     use rayon::prelude::*;
     if opts.stiffness.iter().any(|k| !(k.is_finite() && *k > 0.0)) {
-        return Err(Error::Argument("ucs: stiffness values must be positive".into()));
+        return Err(Error::Argument(
+            "ucs: stiffness values must be positive".into(),
+        ));
     }
     let per_k: Vec<Vec<f64>> = opts
         .stiffness

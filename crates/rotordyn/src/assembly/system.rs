@@ -39,7 +39,7 @@ pub struct RotorSystem {
     pub m0: Mat<f64>,
     /// Speed-independent stiffness (shaft).
     pub k0: Mat<f64>,
-    /// Speed-independent damping (proportional shaft damping).
+    /// Speed-independent damping (proportional damping of shaft elements).
     pub c0: Mat<f64>,
     /// Gyroscopic matrix.
     pub g: Mat<f64>,
@@ -61,7 +61,7 @@ impl RotorSystem {
         let mut m0 = Mat::<f64>::zeros(n, n);
         let mut k0 = Mat::<f64>::zeros(n, n);
         let mut g = Mat::<f64>::zeros(n, n);
-        let mut ms = Mat::<f64>::zeros(n, n);
+        let mut c0 = Mat::<f64>::zeros(n, n);
         for e in &model.shaft {
             let em = shaft_matrices(e);
             let idx = dofs.element(e.node, e.node + 1);
@@ -70,18 +70,9 @@ impl RotorSystem {
                 for b in 0..12 {
                     let Some(j) = idx[b] else { continue };
                     m0[(i, j)] += em.m[a][b];
-                    ms[(i, j)] += em.m[a][b];
                     k0[(i, j)] += em.k[a][b];
                     g[(i, j)] += em.g[a][b];
-                }
-            }
-        }
-        let mut c0 = Mat::<f64>::zeros(n, n);
-        let pd = model.damping;
-        if pd.alpha != 0.0 || pd.beta != 0.0 {
-            for i in 0..n {
-                for j in 0..n {
-                    c0[(i, j)] = pd.alpha * ms[(i, j)] + pd.beta * k0[(i, j)];
+                    c0[(i, j)] += e.alpha * em.m[a][b] + e.beta * em.k[a][b];
                 }
             }
         }
@@ -115,7 +106,10 @@ impl RotorSystem {
             })?;
             let link = match b.link {
                 Some(l) => Some(lateral_pair(&dofs, l).ok_or_else(|| {
-                    Error::Argument(format!("bearing '{}': link node {l} has no lateral DOFs", b.tag))
+                    Error::Argument(format!(
+                        "bearing '{}': link node {l} has no lateral DOFs",
+                        b.tag
+                    ))
                 })?),
                 None => None,
             };
@@ -177,7 +171,6 @@ impl RotorSystem {
         }
         s
     }
-
 }
 
 impl RotorSystem {

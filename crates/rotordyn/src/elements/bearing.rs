@@ -24,7 +24,12 @@ impl BearingCoefficients {
 
 /// Stamps a 2×2 block `a` between DOF pairs `p` (the node) and optional `q` (the link) into
 /// `add(i, j, value)`: `[a, −a; −a, a]` with a link, `a` alone to ground.
-pub fn stamp(a: &[f64; 4], p: [usize; 2], q: Option<[usize; 2]>, add: &mut impl FnMut(usize, usize, f64)) {
+pub fn stamp(
+    a: &[f64; 4],
+    p: [usize; 2],
+    q: Option<[usize; 2]>,
+    add: &mut impl FnMut(usize, usize, f64),
+) {
     for r in 0..2 {
         for c in 0..2 {
             let v = a[2 * r + c];
@@ -61,7 +66,12 @@ mod tests {
     fn linked_stamp_conserves_force() {
         // A spring between two nodes: every column of the stamped matrix sums to zero.
         let mut m = [[0.0; 4]; 4];
-        stamp(&[1.0, 2.0, 3.0, 4.0], [0, 1], Some([2, 3]), &mut |i, j, v| m[i][j] += v);
+        stamp(
+            &[1.0, 2.0, 3.0, 4.0],
+            [0, 1],
+            Some([2, 3]),
+            &mut |i, j, v| m[i][j] += v,
+        );
         for c in 0..4 {
             let s: f64 = (0..4).map(|r| m[r][c]).sum();
             assert_eq!(s, 0.0);

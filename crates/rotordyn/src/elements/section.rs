@@ -100,3 +100,14 @@ mod tests {
         assert!((q - s.mean_area()).abs() < 1e-15);
     }
 }
+
+/// Hutchinson's (2001) shear coefficient of a hollow circle with radius ratio m and Poisson's ratio ν.
+pub fn hutchinson_shear_coefficient(nu: f64, m: f64) -> f64 {
+    let m2 = m * m;
+    let m4 = m2 * m2;
+    let num = 6.0 * (1.0 + m2).powi(2) * (1.0 + nu).powi(2);
+    let den = (7.0 + 34.0 * m2 + 7.0 * m4)
+        + nu * (12.0 + 48.0 * m2 + 12.0 * m4)
+        + nu * nu * (4.0 + 16.0 * m2 + 4.0 * m4);
+    num / den
+}

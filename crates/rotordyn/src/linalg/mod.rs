@@ -1,3 +1,5 @@
 //! Linear-algebra kernels used by the analyses.
 
+pub mod band;
 pub mod eig;
+pub mod reduced;

@@ -1,6 +1,6 @@
 //! Built-in example models.
 
-use super::{Bearing, Disk, DofSelection, Material, Model, ProportionalDamping, ShaftElement};
+use super::{Bearing, Disk, DofSelection, Material, Model, ShaftElement};
 
 /// Steel of Friswell et al. (2010): E = 211 GPa, G = 81.2 GPa, ρ = 7810 kg/m³.
 pub fn steel() -> Material {
@@ -13,7 +13,12 @@ pub fn steel() -> Material {
 }
 
 /// A uniform solid shaft of `n` equal Timoshenko elements.
-pub fn uniform_shaft(length: f64, diameter: f64, n: usize, material: &Material) -> Vec<ShaftElement> {
+pub fn uniform_shaft(
+    length: f64,
+    diameter: f64,
+    n: usize,
+    material: &Material,
+) -> Vec<ShaftElement> {
     (0..n)
         .map(|i| ShaftElement {
             node: i,
@@ -27,6 +32,8 @@ pub fn uniform_shaft(length: f64, diameter: f64, n: usize, material: &Material) 
             rotary_inertia: true,
             gyroscopic: true,
             shear_coefficient: None,
+            alpha: 0.0,
+            beta: 0.0,
             tag: format!("shaft {i}"),
         })
         .collect()
@@ -36,7 +43,10 @@ pub fn uniform_shaft(length: f64, diameter: f64, n: usize, material: &Material) 
 ///
 /// `elements` must be a multiple of 6 so that the disks (z = 0.5, 1.0 m) fall on nodes.
 pub fn friswell_5_9_1(elements: usize) -> Model {
-    assert!(elements % 6 == 0 && elements > 0, "elements must be a multiple of 6");
+    assert!(
+        elements % 6 == 0 && elements > 0,
+        "elements must be a multiple of 6"
+    );
     let steel = steel();
     let per = elements / 6;
     Model {
@@ -52,7 +62,6 @@ pub fn friswell_5_9_1(elements: usize) -> Model {
             Bearing::isotropic(elements, 1e6, 0.0, "bearing 2"),
         ],
         dofs: DofSelection::default(),
-        damping: ProportionalDamping::default(),
     }
 }
 

@@ -58,6 +58,10 @@ pub struct ShaftElement {
     pub gyroscopic: bool,
     /// Shear coefficient; `None` means Cowper's formula.
     pub shear_coefficient: Option<f64>,
+    /// Mass-proportional damping factor α (C_e = α M_e + β K_e), 1/s.
+    pub alpha: f64,
+    /// Stiffness-proportional damping factor β, s.
+    pub beta: f64,
     /// Label shown in messages.
     pub tag: String,
 }
@@ -239,15 +243,6 @@ impl Default for DofSelection {
     }
 }
 
-/// Rayleigh damping of the shaft: C = α M + β K over shaft elements.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-pub struct ProportionalDamping {
-    /// Mass-proportional factor α, 1/s.
-    pub alpha: f64,
-    /// Stiffness-proportional factor β, s.
-    pub beta: f64,
-}
-
 /// A complete linear rotor model.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Model {
@@ -263,8 +258,6 @@ pub struct Model {
     pub bearings: Vec<Bearing>,
     /// Degree-of-freedom groups kept.
     pub dofs: DofSelection,
-    /// Proportional shaft damping.
-    pub damping: ProportionalDamping,
 }
 
 impl Model {
@@ -333,7 +326,11 @@ impl Model {
         let shaft: f64 = self
             .shaft
             .iter()
-            .map(|e| e.material.rho * crate::elements::section::Section::of_element(e).mean_area() * e.length)
+            .map(|e| {
+                e.material.rho
+                    * crate::elements::section::Section::of_element(e).mean_area()
+                    * e.length
+            })
             .sum();
         shaft
             + self.disks.iter().map(|d| d.mass).sum::<f64>()

@@ -3,7 +3,9 @@
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
-use super::{Bearing, BearingKind, Coefficient, Disk, DofSelection, Material, Model, PointMass, ProportionalDamping, ShaftElement};
+use super::{
+    Bearing, BearingKind, Coefficient, Disk, DofSelection, Material, Model, PointMass, ShaftElement,
+};
 use crate::error::{Error, Result};
 
 #[derive(Deserialize)]
@@ -73,6 +75,8 @@ struct SectionIn {
     #[serde(default = "yes")]
     gyroscopic: bool,
     shear_coefficient: Option<f64>,
+    alpha: Option<f64>,
+    beta: Option<f64>,
     tag: Option<String>,
 }
 
@@ -181,8 +185,22 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         let g = match (m.g, m.nu) {
             (Some(g), None) => g,
             (None, Some(nu)) => m.e / (2.0 * (1.0 + nu)),
-            (Some(_), Some(_)) => return Err(Error::invalid(&loc, "G, nu", "both given", "give either G or nu")),
-            (None, None) => return Err(Error::invalid(&loc, "G", "missing", "give the shear modulus G or Poisson's ratio nu")),
+            (Some(_), Some(_)) => {
+                return Err(Error::invalid(
+                    &loc,
+                    "G, nu",
+                    "both given",
+                    "give either G or nu",
+                ))
+            }
+            (None, None) => {
+                return Err(Error::invalid(
+                    &loc,
+                    "G",
+                    "missing",
+                    "give the shear modulus G or Poisson's ratio nu",
+                ))
+            }
         };
         materials.insert(
             name.clone(),
@@ -197,9 +215,18 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
     let material = |loc: &str, name: &str| -> Result<Material> {
         materials.get(name).cloned().ok_or_else(|| {
             let known: Vec<&str> = materials.keys().map(String::as_str).collect();
-            Error::invalid(loc, "material", format!("'{name}'"), format!("must be one of the [materials]: {}", known.join(", ")))
+            Error::invalid(
+                loc,
+                "material",
+                format!("'{name}'"),
+                format!("must be one of the [materials]: {}", known.join(", ")),
+            )
         })
     };
+    let damping = f.damping.unwrap_or(Damping {
+        alpha: None,
+        beta: None,
+    });
     let mut shaft = Vec::new();
     for (i, s) in f.shaft.iter().enumerate() {
         let loc = format!("{origin}: shaft section {i}");
@@ -224,6 +251,8 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
                 rotary_inertia: s.rotary_inertia,
                 gyroscopic: s.gyroscopic,
                 shear_coefficient: s.shear_coefficient,
+                alpha: s.alpha.or(damping.alpha).unwrap_or(0.0),
+                beta: s.beta.or(damping.beta).unwrap_or(0.0),
                 tag: match &s.tag {
                     Some(t) => format!("{t}.{j}"),
                     None => format!("section {i}.{j}"),
@@ -241,12 +270,33 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
             (Some(m), None, None) => Disk {
                 node: nd,
                 mass: m,
-                id: d.id.ok_or_else(|| Error::invalid(&loc, "Id", "missing", "give Id with mass (or width, od, bore, material)"))?,
-                ip: d.ip.ok_or_else(|| Error::invalid(&loc, "Ip", "missing", "give Ip with mass (or width, od, bore, material)"))?,
+                id: d.id.ok_or_else(|| {
+                    Error::invalid(
+                        &loc,
+                        "Id",
+                        "missing",
+                        "give Id with mass (or width, od, bore, material)",
+                    )
+                })?,
+                ip: d.ip.ok_or_else(|| {
+                    Error::invalid(
+                        &loc,
+                        "Ip",
+                        "missing",
+                        "give Ip with mass (or width, od, bore, material)",
+                    )
+                })?,
                 tag,
             },
             (None, Some(w), Some(od)) => {
-                let mname = d.material.as_deref().ok_or_else(|| Error::invalid(&loc, "material", "missing", "a disk from geometry needs a material"))?;
+                let mname = d.material.as_deref().ok_or_else(|| {
+                    Error::invalid(
+                        &loc,
+                        "material",
+                        "missing",
+                        "a disk from geometry needs a material",
+                    )
+                })?;
                 let mat = material(&loc, mname)?;
                 let bore = d.bore.unwrap_or(0.0);
                 for (field, v) in [("width", w), ("od", od)] {
@@ -255,12 +305,22 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
                     }
                 }
                 if !(0.0..od).contains(&bore) {
-                    return Err(Error::invalid(&loc, "bore", bore, format!("must be ≥ 0 and below od = {od}")));
+                    return Err(Error::invalid(
+                        &loc,
+                        "bore",
+                        bore,
+                        format!("must be ≥ 0 and below od = {od}"),
+                    ));
                 }
                 Disk::from_geometry(nd, w, od, bore, mat.rho, &tag)
             }
             _ => {
-                return Err(Error::invalid(&loc, "mass / width, od", "inconsistent", "give either mass, Id, Ip or width, od, bore, material"));
+                return Err(Error::invalid(
+                    &loc,
+                    "mass / width, od",
+                    "inconsistent",
+                    "give either mass, Id, Ip or width, od, bore, material",
+                ));
             }
         };
         disks.push(disk);
@@ -271,7 +331,14 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         let (mx, my) = match (p.mass, p.mx, p.my) {
             (Some(m), None, None) => (m, m),
             (None, Some(mx), Some(my)) => (mx, my),
-            _ => return Err(Error::invalid(&loc, "mass", "inconsistent", "give either mass or both mx and my")),
+            _ => {
+                return Err(Error::invalid(
+                    &loc,
+                    "mass",
+                    "inconsistent",
+                    "give either mass or both mx and my",
+                ))
+            }
         };
         point_masses.push(PointMass {
             node: node(&loc, "node", p.node)?,
@@ -286,7 +353,12 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         let loc = format!("{origin}: pedestal {i} '{}'", p.name);
         let nd = ns + i;
         if pedestal_nodes.insert(p.name.clone(), nd).is_some() {
-            return Err(Error::invalid(&loc, "name", &p.name, "pedestal names must be unique"));
+            return Err(Error::invalid(
+                &loc,
+                "name",
+                &p.name,
+                "pedestal names must be unique",
+            ));
         }
         point_masses.push(PointMass {
             node: nd,
@@ -300,24 +372,47 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         b.c[3] = Coefficient::Constant(p.cyy.unwrap_or(p.cxx));
         bearings.push(b);
     }
-    for (kind, list) in [(BearingKind::Bearing, f.bearing), (BearingKind::Seal, f.seal)] {
-        let word = if kind == BearingKind::Seal { "seal" } else { "bearing" };
+    for (kind, list) in [
+        (BearingKind::Bearing, f.bearing),
+        (BearingKind::Seal, f.seal),
+    ] {
+        let word = if kind == BearingKind::Seal {
+            "seal"
+        } else {
+            "bearing"
+        };
         for (i, b) in list.into_iter().enumerate() {
             let loc = format!("{origin}: {word} {i}");
             let link = match b.link {
                 None => None,
                 Some(LinkIn::Node(n)) => Some(node(&loc, "link", n)?),
-                Some(LinkIn::Pedestal(name)) => Some(*pedestal_nodes.get(&name).ok_or_else(|| {
-                    Error::invalid(&loc, "link", format!("'{name}'"), "must name a [[pedestal]]")
-                })?),
+                Some(LinkIn::Pedestal(name)) => {
+                    Some(*pedestal_nodes.get(&name).ok_or_else(|| {
+                        Error::invalid(
+                            &loc,
+                            "link",
+                            format!("'{name}'"),
+                            "must name a [[pedestal]]",
+                        )
+                    })?)
+                }
             };
             let speeds = match (b.speeds, b.speeds_rpm) {
                 (Some(s), None) => s,
                 (None, Some(s)) => s.into_iter().map(crate::units::rpm_to_rad_s).collect(),
                 (None, None) => vec![],
-                (Some(_), Some(_)) => return Err(Error::invalid(&loc, "speeds, speeds_rpm", "both given", "give one of them")),
+                (Some(_), Some(_)) => {
+                    return Err(Error::invalid(
+                        &loc,
+                        "speeds, speeds_rpm",
+                        "both given",
+                        "give one of them",
+                    ))
+                }
             };
-            let kxx = b.kxx.ok_or_else(|| Error::invalid(&loc, "kxx", "missing", "a bearing needs at least kxx"))?;
+            let kxx = b.kxx.ok_or_else(|| {
+                Error::invalid(&loc, "kxx", "missing", "a bearing needs at least kxx")
+            })?;
             // kyy and cyy default to kxx and cxx (an isotropic bearing).
             let kyy = coef(Some(b.kyy.unwrap_or_else(|| kxx.clone())), None);
             let cxx = coef(b.cxx, None);
@@ -327,9 +422,19 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
                 link,
                 kind,
                 speeds,
-                k: [coef(Some(kxx), None), coef(b.kxy, None), coef(b.kyx, None), kyy],
+                k: [
+                    coef(Some(kxx), None),
+                    coef(b.kxy, None),
+                    coef(b.kyx, None),
+                    kyy,
+                ],
                 c: [cxx, coef(b.cxy, None), coef(b.cyx, None), cyy],
-                m: [coef(b.mxx, None), coef(b.mxy, None), coef(b.myx, None), coef(b.myy, None)],
+                m: [
+                    coef(b.mxx, None),
+                    coef(b.mxy, None),
+                    coef(b.myx, None),
+                    coef(b.myy, None),
+                ],
                 tag: b.tag.unwrap_or_else(|| format!("{word} {i}")),
             });
         }
@@ -339,10 +444,6 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         torsion: d.torsion.unwrap_or(true),
         axial: d.axial.unwrap_or(true),
     });
-    let damping = f.damping.map_or_else(ProportionalDamping::default, |d| ProportionalDamping {
-        alpha: d.alpha.unwrap_or(0.0),
-        beta: d.beta.unwrap_or(0.0),
-    });
     Ok(Model {
         name: f.name.unwrap_or_else(|| origin.to_string()),
         shaft,
@@ -350,6 +451,5 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         point_masses,
         bearings,
         dofs,
-        damping,
     })
 }

@@ -7,7 +7,12 @@ fn positive(loc: &str, field: &str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(Error::invalid(loc, field, v, "must be a positive finite number"))
+        Err(Error::invalid(
+            loc,
+            field,
+            v,
+            "must be a positive finite number",
+        ))
     }
 }
 
@@ -15,7 +20,12 @@ fn non_negative(loc: &str, field: &str, v: f64) -> Result<()> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(Error::invalid(loc, field, v, "must be zero or a positive finite number"))
+        Err(Error::invalid(
+            loc,
+            field,
+            v,
+            "must be zero or a positive finite number",
+        ))
     }
 }
 
@@ -30,21 +40,45 @@ fn finite(loc: &str, field: &str, v: f64) -> Result<()> {
 fn check_bearing(origin: &str, i: usize, b: &Bearing, model: &Model, n_nodes: usize) -> Result<()> {
     let loc = format!("{origin}: bearing {i} '{}'", b.tag);
     if b.node >= n_nodes {
-        return Err(Error::invalid(&loc, "node", b.node, format!("must be a node of the model (0..{})", n_nodes - 1)));
+        return Err(Error::invalid(
+            &loc,
+            "node",
+            b.node,
+            format!("must be a node of the model (0..{})", n_nodes - 1),
+        ));
     }
     if let Some(l) = b.link {
         if l == b.node {
-            return Err(Error::invalid(&loc, "link", l, "must differ from the bearing's own node"));
+            return Err(Error::invalid(
+                &loc,
+                "link",
+                l,
+                "must differ from the bearing's own node",
+            ));
         }
         let ns = model.n_shaft_nodes();
         if l < ns {
             // A bearing between two shaft nodes is allowed (e.g. an intershaft bearing).
-        } else if !model.point_masses.iter().any(|p| p.node == l && p.mx > 0.0 && p.my > 0.0) {
-            return Err(Error::invalid(&loc, "link", l, "a support node needs a point mass with mx > 0 and my > 0"));
+        } else if !model
+            .point_masses
+            .iter()
+            .any(|p| p.node == l && p.mx > 0.0 && p.my > 0.0)
+        {
+            return Err(Error::invalid(
+                &loc,
+                "link",
+                l,
+                "a support node needs a point mass with mx > 0 and my > 0",
+            ));
         }
     }
     if b.speeds.windows(2).any(|w| w[1] <= w[0]) || b.speeds.iter().any(|s| !s.is_finite()) {
-        return Err(Error::invalid(&loc, "frequency", format!("{:?}", b.speeds), "speeds must be finite and strictly increasing"));
+        return Err(Error::invalid(
+            &loc,
+            "frequency",
+            format!("{:?}", b.speeds),
+            "speeds must be finite and strictly increasing",
+        ));
     }
     let names = [
         ["kxx", "kxy", "kyx", "kyy"],
@@ -61,7 +95,10 @@ fn check_bearing(origin: &str, i: usize, b: &Bearing, model: &Model, n_nodes: us
                             &loc,
                             name,
                             format!("{} values", v.len()),
-                            format!("a table needs one value per speed ({} speeds)", b.speeds.len()),
+                            format!(
+                                "a table needs one value per speed ({} speeds)",
+                                b.speeds.len()
+                            ),
                         ));
                     }
                     for x in v {
@@ -78,10 +115,20 @@ impl Model {
     /// Checks every value and reference; `origin` names the source in messages.
     pub fn validate(&self, origin: &str) -> Result<()> {
         if self.shaft.is_empty() {
-            return Err(Error::invalid(origin, "shaft", "[]", "a model needs at least one shaft element"));
+            return Err(Error::invalid(
+                origin,
+                "shaft",
+                "[]",
+                "a model needs at least one shaft element",
+            ));
         }
         if !(self.dofs.lateral || self.dofs.torsion || self.dofs.axial) {
-            return Err(Error::invalid(format!("{origin}: dofs"), "lateral/torsion/axial", "all false", "keep at least one group"));
+            return Err(Error::invalid(
+                format!("{origin}: dofs"),
+                "lateral/torsion/axial",
+                "all false",
+                "keep at least one group",
+            ));
         }
         let ns = self.n_shaft_nodes();
         let mut covered = vec![None::<f64>; ns.saturating_sub(1)];
@@ -93,10 +140,26 @@ impl Model {
             non_negative(&loc, "idl", e.id_left)?;
             non_negative(&loc, "idr", e.id_right)?;
             if e.id_left >= e.od_left {
-                return Err(Error::invalid(&loc, "idl", e.id_left, format!("inner diameter must be below the outer diameter {}", e.od_left)));
+                return Err(Error::invalid(
+                    &loc,
+                    "idl",
+                    e.id_left,
+                    format!(
+                        "inner diameter must be below the outer diameter {}",
+                        e.od_left
+                    ),
+                ));
             }
             if e.id_right >= e.od_right {
-                return Err(Error::invalid(&loc, "idr", e.id_right, format!("inner diameter must be below the outer diameter {}", e.od_right)));
+                return Err(Error::invalid(
+                    &loc,
+                    "idr",
+                    e.id_right,
+                    format!(
+                        "inner diameter must be below the outer diameter {}",
+                        e.od_right
+                    ),
+                ));
             }
             let mloc = format!("{loc} material '{}'", e.material.name);
             positive(&mloc, "E", e.material.e)?;
@@ -104,27 +167,52 @@ impl Model {
             positive(&mloc, "rho", e.material.rho)?;
             let nu = e.material.poisson();
             if !(-1.0..0.5).contains(&nu) {
-                return Err(Error::invalid(&mloc, "G", e.material.g, format!("E/(2G) − 1 = {nu:.4} must be a Poisson's ratio in (−1, 0.5)")));
+                return Err(Error::invalid(
+                    &mloc,
+                    "G",
+                    e.material.g,
+                    format!("E/(2G) − 1 = {nu:.4} must be a Poisson's ratio in (−1, 0.5)"),
+                ));
             }
+            finite(&loc, "alpha", e.alpha)?;
+            finite(&loc, "beta", e.beta)?;
             if let Some(k) = e.shear_coefficient {
                 positive(&loc, "shear_coefficient", k)?;
             }
             match covered[e.node] {
                 Some(l) if (l - e.length).abs() > 1e-9 * l => {
-                    return Err(Error::invalid(&loc, "length", e.length, format!("elements in parallel on node {} must have the same length ({l})", e.node)));
+                    return Err(Error::invalid(
+                        &loc,
+                        "length",
+                        e.length,
+                        format!(
+                            "elements in parallel on node {} must have the same length ({l})",
+                            e.node
+                        ),
+                    ));
                 }
                 _ => covered[e.node] = Some(e.length),
             }
         }
         if let Some(gap) = covered.iter().position(Option::is_none) {
-            return Err(Error::invalid(origin, "shaft", format!("no element starts at node {gap}"), "shaft elements must connect nodes 0, 1, 2, … without gaps"));
+            return Err(Error::invalid(
+                origin,
+                "shaft",
+                format!("no element starts at node {gap}"),
+                "shaft elements must connect nodes 0, 1, 2, … without gaps",
+            ));
         }
         let supports = self.support_nodes();
         let n_nodes = supports.last().map_or(ns, |&m| m + 1).max(ns);
         for (i, d) in self.disks.iter().enumerate() {
             let loc = format!("{origin}: disk {i} '{}'", d.tag);
             if d.node >= ns {
-                return Err(Error::invalid(&loc, "n", d.node, format!("must be a shaft node (0..{})", ns - 1)));
+                return Err(Error::invalid(
+                    &loc,
+                    "n",
+                    d.node,
+                    format!("must be a shaft node (0..{})", ns - 1),
+                ));
             }
             positive(&loc, "m", d.mass)?;
             non_negative(&loc, "Id", d.id)?;
@@ -134,8 +222,21 @@ impl Model {
             let loc = format!("{origin}: point mass {i} '{}'", p.tag);
             positive(&loc, "mx", p.mx)?;
             positive(&loc, "my", p.my)?;
-            if p.node >= ns && !self.bearings.iter().any(|b| b.node == p.node || b.link == Some(p.node)) {
-                return Err(Error::invalid(&loc, "n", p.node, format!("must be a shaft node (0..{}) or a support node that a bearing connects", ns - 1)));
+            if p.node >= ns
+                && !self
+                    .bearings
+                    .iter()
+                    .any(|b| b.node == p.node || b.link == Some(p.node))
+            {
+                return Err(Error::invalid(
+                    &loc,
+                    "n",
+                    p.node,
+                    format!(
+                        "must be a shaft node (0..{}) or a support node that a bearing connects",
+                        ns - 1
+                    ),
+                ));
             }
         }
         for (i, b) in self.bearings.iter().enumerate() {
@@ -143,11 +244,14 @@ impl Model {
         }
         for &s in &supports {
             if !self.point_masses.iter().any(|p| p.node == s) {
-                return Err(Error::invalid(origin, "support node", s, "a node beyond the shaft needs a point mass"));
+                return Err(Error::invalid(
+                    origin,
+                    "support node",
+                    s,
+                    "a node beyond the shaft needs a point mass",
+                ));
             }
         }
-        finite(origin, "damping.alpha", self.damping.alpha)?;
-        finite(origin, "damping.beta", self.damping.beta)?;
         Ok(())
     }
 }

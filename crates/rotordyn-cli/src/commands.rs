@@ -1,0 +1,233 @@
+//! The subcommands: read a model, run an analysis, print or write its results.
+
+use std::io::IsTerminal;
+use std::path::Path;
+
+use anyhow::{bail, Context, Result};
+use rotordyn::analysis::{self, CampbellOptions, ModalOptions, UcsOptions};
+use rotordyn::assembly::RotorSystem;
+use rotordyn::model::{examples, Model};
+use rotordyn::output::{csv_out, plots, table};
+use rotordyn::units;
+
+use crate::OutputArgs;
+
+fn load(path: &Path) -> Result<(Model, RotorSystem)> {
+    let model = Model::from_file(path)?;
+    let sys = RotorSystem::assemble(&model)?;
+    Ok((model, sys))
+}
+
+fn out_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("{}: cannot create directory", dir.display()))
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> Result<()> {
+    let p = dir.join(name);
+    std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))
+}
+
+fn print_json(v: &impl serde::Serialize) -> Result<()> {
+    println!("{}", serde_json::to_string_pretty(v)?);
+    Ok(())
+}
+
+/// Built-in example: modal table at 4000 rpm and a Campbell diagram to 6000 rpm.
+pub fn demo(out: &Path) -> Result<()> {
+    let model = examples::friswell_5_9_1(6);
+    let sys = RotorSystem::assemble(&model)?;
+    println!("{} — {} DOFs\n", model.name, sys.n());
+    let r = analysis::modal(
+        &sys,
+        units::rpm_to_rad_s(4000.0),
+        &ModalOptions { n_modes: Some(8) },
+    )?;
+    println!("{}", table::modal_table(&r));
+    let speeds = units::linspace(0.0, units::rpm_to_rad_s(6000.0), 61);
+    let opts = CampbellOptions {
+        n_modes: 6,
+        ..Default::default()
+    };
+    let c = analysis::campbell(&sys, &speeds, &opts)?;
+    println!("{}", table::campbell_table(&c));
+    out_dir(out)?;
+    write_modal_files(out, &r, &sys)?;
+    write_campbell_files(out, &c, &opts.orders)?;
+    println!(
+        "Campbell diagram, mode shapes and CSV files written to {}",
+        out.display()
+    );
+    Ok(())
+}
+
+/// Writes a built-in example model.
+pub fn example(name: &str, output: Option<&Path>) -> Result<()> {
+    let text = match name {
+        "friswell" | "friswell_5_9_1" => examples::FRISWELL_TOML,
+        other => bail!("unknown example '{other}'; available: friswell"),
+    };
+    match output {
+        Some(p) => {
+            std::fs::write(p, text).with_context(|| format!("{}: cannot write", p.display()))?
+        }
+        None => print!("{text}"),
+    }
+    Ok(())
+}
+
+/// Validates a model and prints its summary.
+pub fn check(path: &Path, json: bool) -> Result<()> {
+    let (model, sys) = load(path)?;
+    let summary = serde_json::json!({
+        "name": model.name,
+        "shaft_elements": model.shaft.len(),
+        "shaft_nodes": model.n_shaft_nodes(),
+        "support_nodes": model.support_nodes(),
+        "disks": model.disks.len(),
+        "point_masses": model.point_masses.len(),
+        "bearings": model.bearings.len(),
+        "dofs": sys.n(),
+        "length_m": model.node_positions().last().copied().unwrap_or(0.0),
+        "total_mass_kg": model.total_mass(),
+    });
+    if json {
+        return print_json(&summary);
+    }
+    println!("{}: valid", path.display());
+    for (k, v) in summary.as_object().into_iter().flatten() {
+        println!("  {k:16} {v}");
+    }
+    Ok(())
+}
+
+fn write_modal_files(dir: &Path, r: &analysis::ModalResult, sys: &RotorSystem) -> Result<()> {
+    csv_out::write_modal(dir, r, &sys.dofs)?;
+    for (i, m) in r.flexible().enumerate().take(12) {
+        let title = format!(
+            "Mode {i}: {:.2} rad/s, {} {}, at {:.0} rpm",
+            m.natural_frequency_rad_s,
+            table::whirl_name(m.whirl),
+            table::kind_name(m.kind),
+            units::rad_s_to_rpm(r.speed_rad_s)
+        );
+        let svg = plots::mode_shape_svg(&title, &sys.dofs.node_z, &m.shape, &sys.dofs);
+        write(dir, &format!("mode_shape_{i}.svg"), &svg)?;
+    }
+    Ok(())
+}
+
+fn write_campbell_files(dir: &Path, c: &analysis::CampbellResult, orders: &[f64]) -> Result<()> {
+    csv_out::write_campbell(dir, c)?;
+    write(
+        dir,
+        "campbell.svg",
+        &plots::campbell_svg(c, orders, plots::SpeedAxis::Rpm),
+    )
+}
+
+/// Modal analysis at one speed.
+pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result<()> {
+    let (_, sys) = load(path)?;
+    let w = units::parse_speed(speed)?;
+    let r = analysis::modal(
+        &sys,
+        w,
+        &ModalOptions {
+            n_modes: Some(modes),
+        },
+    )?;
+    if out.json {
+        print_json(&r)?;
+    } else {
+        print!("{}", table::modal_table(&r));
+    }
+    if let Some(dir) = &out.out {
+        out_dir(dir)?;
+        write_modal_files(dir, &r, &sys)?;
+    }
+    Ok(())
+}
+
+/// Campbell diagram over a speed range.
+pub fn campbell(
+    path: &Path,
+    speeds: &str,
+    modes: usize,
+    orders: &[f64],
+    out: &OutputArgs,
+) -> Result<()> {
+    let (_, sys) = load(path)?;
+    let speeds = units::parse_speed_range(speeds)?;
+    if let Some(o) = orders.iter().find(|o| !(o.is_finite() && **o > 0.0)) {
+        bail!("--orders: {o} is not a positive number");
+    }
+    let opts = CampbellOptions {
+        n_modes: modes,
+        orders: orders.to_vec(),
+        refine: true,
+    };
+    let bar = progress(speeds.len() as u64);
+    let c = analysis::campbell::campbell_with_progress(&sys, &speeds, &opts, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    if out.json {
+        print_json(&c)?;
+    } else {
+        print!("{}", table::campbell_table(&c));
+    }
+    if let Some(dir) = &out.out {
+        out_dir(dir)?;
+        write_campbell_files(dir, &c, orders)?;
+    }
+    Ok(())
+}
+
+/// Undamped critical speed map.
+pub fn ucs(path: &Path, stiffness: &str, modes: usize, out: &OutputArgs) -> Result<()> {
+    let (_, sys) = load(path)?;
+    let parts: Vec<&str> = stiffness.split(':').collect();
+    let parsed: Option<(f64, f64, usize)> = match parts.as_slice() {
+        [a, b, n] => a
+            .parse()
+            .ok()
+            .zip(b.parse().ok())
+            .zip(n.parse().ok())
+            .map(|((a, b), n)| (a, b, n)),
+        _ => None,
+    };
+    let Some((a, b, n)) = parsed.filter(|(a, b, n)| *a > 0.0 && b > a && *n >= 2) else {
+        bail!("--stiffness '{stiffness}': expected FROM:TO:COUNT in N/m with 0 < FROM < TO and COUNT ≥ 2");
+    };
+    let u = analysis::ucs(
+        &sys,
+        &UcsOptions {
+            stiffness: units::logspace(a, b, n),
+            n_modes: modes,
+        },
+    )?;
+    if out.json {
+        print_json(&u)?;
+    } else {
+        print!("{}", table::ucs_table(&u));
+    }
+    if let Some(dir) = &out.out {
+        out_dir(dir)?;
+        csv_out::write_ucs(dir, &u)?;
+        write(dir, "ucs.svg", &plots::ucs_svg(&u))?;
+    }
+    Ok(())
+}
+
+/// A progress bar on a terminal, hidden otherwise.
+fn progress(len: u64) -> indicatif::ProgressBar {
+    if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(len);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} speeds {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}

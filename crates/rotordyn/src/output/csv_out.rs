@@ -1,0 +1,166 @@
+//! CSV files of analysis results.
+
+use std::path::Path;
+
+use crate::analysis::campbell::CampbellResult;
+use crate::analysis::modal::ModalResult;
+use crate::analysis::ucs::UcsResult;
+use crate::assembly::{Dof, DofMap};
+use crate::error::{Error, Result};
+use crate::output::table::{kind_name, whirl_name};
+
+fn writer(path: &Path) -> Result<csv::Writer<std::fs::File>> {
+    csv::Writer::from_path(path)
+        .map_err(|e| Error::Argument(format!("{}: cannot write: {e}", path.display())))
+}
+
+fn done(w: &mut csv::Writer<std::fs::File>, path: &Path) -> Result<()> {
+    w.flush()
+        .map_err(|e| Error::Argument(format!("{}: cannot write: {e}", path.display())))
+}
+
+fn row(w: &mut csv::Writer<std::fs::File>, path: &Path, cells: &[String]) -> Result<()> {
+    w.write_record(cells)
+        .map_err(|e| Error::Argument(format!("{}: cannot write: {e}", path.display())))
+}
+
+/// Writes `modes.csv` (one row per mode) and `mode_shapes.csv` (one row per node and mode).
+pub fn write_modal(dir: &Path, r: &ModalResult, dofs: &DofMap) -> Result<()> {
+    let p = dir.join("modes.csv");
+    let mut w = writer(&p)?;
+    row(
+        &mut w,
+        &p,
+        &[
+            "mode",
+            "natural_frequency_rad_s",
+            "damped_frequency_rad_s",
+            "damping_ratio",
+            "log_dec",
+            "whirl",
+            "kind",
+            "rigid_body",
+        ]
+        .map(String::from),
+    )?;
+    for (i, m) in r.modes.iter().enumerate() {
+        row(
+            &mut w,
+            &p,
+            &[
+                i.to_string(),
+                m.natural_frequency_rad_s.to_string(),
+                m.damped_frequency_rad_s.to_string(),
+                m.damping_ratio.to_string(),
+                m.log_dec.to_string(),
+                whirl_name(m.whirl).into(),
+                kind_name(m.kind).into(),
+                m.rigid_body.to_string(),
+            ],
+        )?;
+    }
+    done(&mut w, &p)?;
+    let p = dir.join("mode_shapes.csv");
+    let mut w = writer(&p)?;
+    let mut header = vec!["mode".to_string(), "node".into(), "z_m".into()];
+    for d in Dof::ALL {
+        header.push(format!("{}_re", d.name()));
+        header.push(format!("{}_im", d.name()));
+    }
+    row(&mut w, &p, &header)?;
+    for (i, m) in r.modes.iter().enumerate() {
+        for node in 0..dofs.n_nodes() {
+            let z = dofs.node_z.get(node).copied().unwrap_or(f64::NAN);
+            let mut cells = vec![i.to_string(), node.to_string(), z.to_string()];
+            for d in Dof::ALL {
+                match dofs.get(node, d) {
+                    Some(g) => {
+                        cells.push(m.shape[g].re.to_string());
+                        cells.push(m.shape[g].im.to_string());
+                    }
+                    None => {
+                        cells.push(String::new());
+                        cells.push(String::new());
+                    }
+                }
+            }
+            row(&mut w, &p, &cells)?;
+        }
+    }
+    done(&mut w, &p)
+}
+
+/// Writes `campbell.csv` (speed × mode frequencies and log decs) and `critical_speeds.csv`.
+pub fn write_campbell(dir: &Path, c: &CampbellResult) -> Result<()> {
+    let p = dir.join("campbell.csv");
+    let mut w = writer(&p)?;
+    let mut header = vec!["speed_rad_s".to_string(), "speed_rpm".into()];
+    for i in 0..c.modes.len() {
+        header.push(format!("mode{i}_wn_rad_s"));
+        header.push(format!("mode{i}_wd_rad_s"));
+        header.push(format!("mode{i}_log_dec"));
+        header.push(format!("mode{i}_whirl"));
+    }
+    row(&mut w, &p, &header)?;
+    for (s, speed) in c.speeds_rad_s.iter().enumerate() {
+        let mut cells = vec![
+            speed.to_string(),
+            crate::units::rad_s_to_rpm(*speed).to_string(),
+        ];
+        for m in &c.modes {
+            cells.push(m.natural_frequency_rad_s[s].to_string());
+            cells.push(m.damped_frequency_rad_s[s].to_string());
+            cells.push(m.log_dec[s].to_string());
+            cells.push(whirl_name(m.whirl_at[s]).into());
+        }
+        row(&mut w, &p, &cells)?;
+    }
+    done(&mut w, &p)?;
+    let p = dir.join("critical_speeds.csv");
+    let mut w = writer(&p)?;
+    row(
+        &mut w,
+        &p,
+        &[
+            "order",
+            "speed_rad_s",
+            "speed_rpm",
+            "mode",
+            "whirl",
+            "kind",
+            "log_dec",
+        ]
+        .map(String::from),
+    )?;
+    for k in &c.critical_speeds {
+        row(
+            &mut w,
+            &p,
+            &[
+                k.order.to_string(),
+                k.speed_rad_s.to_string(),
+                k.speed_rpm.to_string(),
+                k.mode.to_string(),
+                whirl_name(k.whirl).into(),
+                kind_name(k.kind).into(),
+                k.log_dec.to_string(),
+            ],
+        )?;
+    }
+    done(&mut w, &p)
+}
+
+/// Writes `ucs.csv` (stiffness × critical speeds).
+pub fn write_ucs(dir: &Path, u: &UcsResult) -> Result<()> {
+    let p = dir.join("ucs.csv");
+    let mut w = writer(&p)?;
+    let mut header = vec!["stiffness_n_m".to_string()];
+    header.extend((0..u.critical_speeds_rad_s.len()).map(|i| format!("critical{i}_rad_s")));
+    row(&mut w, &p, &header)?;
+    for (i, k) in u.stiffness_n_m.iter().enumerate() {
+        let mut cells = vec![k.to_string()];
+        cells.extend(u.critical_speeds_rad_s.iter().map(|m| m[i].to_string()));
+        row(&mut w, &p, &cells)?;
+    }
+    done(&mut w, &p)
+}

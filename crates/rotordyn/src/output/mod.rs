@@ -1,0 +1,6 @@
+//! Output of analysis results: tables for people, CSV, and SVG plots.
+
+pub mod csv_out;
+pub mod plots;
+pub mod svg;
+pub mod table;

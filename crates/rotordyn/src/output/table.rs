@@ -1,0 +1,196 @@
+//! Plain-text tables for people.
+
+use crate::analysis::campbell::CampbellResult;
+use crate::analysis::modal::{ModalResult, ModeKind, Whirl};
+use crate::analysis::ucs::UcsResult;
+use crate::units::rad_s_to_rpm;
+
+/// Lower-case name of a whirl direction.
+pub fn whirl_name(w: Whirl) -> &'static str {
+    match w {
+        Whirl::Forward => "forward",
+        Whirl::Backward => "backward",
+        Whirl::Mixed => "mixed",
+    }
+}
+
+/// Lower-case name of a mode kind.
+pub fn kind_name(k: ModeKind) -> &'static str {
+    match k {
+        ModeKind::Lateral => "lateral",
+        ModeKind::Torsional => "torsional",
+        ModeKind::Axial => "axial",
+        ModeKind::Blade => "blade",
+        ModeKind::Coupled => "coupled",
+    }
+}
+
+/// Renders rows with a header, right-aligned columns separated by two spaces.
+pub fn render(header: &[&str], rows: &[Vec<String>]) -> String {
+    let mut w: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
+    for r in rows {
+        for (i, c) in r.iter().enumerate() {
+            w[i] = w[i].max(c.chars().count());
+        }
+    }
+    let line = |cells: Vec<String>| -> String {
+        cells
+            .iter()
+            .enumerate()
+            .map(|(i, c)| format!("{:>width$}", c, width = w[i]))
+            .collect::<Vec<_>>()
+            .join("  ")
+            .trim_end()
+            .to_string()
+    };
+    let mut out = line(header.iter().map(|s| s.to_string()).collect());
+    out.push('\n');
+    out.push_str(&line(w.iter().map(|n| "-".repeat(*n)).collect()));
+    out.push('\n');
+    for r in rows {
+        out.push_str(&line(r.clone()));
+        out.push('\n');
+    }
+    out
+}
+
+/// The modal table: one row per mode.
+pub fn modal_table(r: &ModalResult) -> String {
+    let mut s = format!(
+        "Modes at {:.4} rad/s ({:.1} rpm)\n\n",
+        r.speed_rad_s,
+        rad_s_to_rpm(r.speed_rad_s)
+    );
+    let rows: Vec<Vec<String>> = r
+        .modes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            if m.rigid_body {
+                vec![
+                    i.to_string(),
+                    "0".into(),
+                    "0".into(),
+                    "0".into(),
+                    "-".into(),
+                    "-".into(),
+                    "-".into(),
+                    format!("rigid body ({})", kind_name(m.kind)),
+                ]
+            } else {
+                vec![
+                    i.to_string(),
+                    format!("{:.4}", m.natural_frequency_rad_s),
+                    format!(
+                        "{:.4}",
+                        m.natural_frequency_rad_s / (2.0 * std::f64::consts::PI)
+                    ),
+                    format!("{:.4}", m.damped_frequency_rad_s),
+                    format!("{:.5}", m.damping_ratio),
+                    format!("{:.5}", m.log_dec),
+                    whirl_name(m.whirl).into(),
+                    kind_name(m.kind).into(),
+                ]
+            }
+        })
+        .collect();
+    s.push_str(&render(
+        &[
+            "mode", "wn rad/s", "wn Hz", "wd rad/s", "zeta", "log dec", "whirl", "kind",
+        ],
+        &rows,
+    ));
+    s
+}
+
+/// The Campbell summary: each mode at the first and last speed, and the critical speeds.
+pub fn campbell_table(c: &CampbellResult) -> String {
+    let (a, b) = (c.speeds_rad_s[0], *c.speeds_rad_s.last().unwrap_or(&0.0));
+    let mut s = format!(
+        "Campbell diagram, {} speeds from {:.1} to {:.1} rpm\n\n",
+        c.speeds_rad_s.len(),
+        rad_s_to_rpm(a),
+        rad_s_to_rpm(b)
+    );
+    let rows: Vec<Vec<String>> = c
+        .modes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let min_ld = m.log_dec.iter().copied().fold(f64::INFINITY, f64::min);
+            vec![
+                i.to_string(),
+                kind_name(m.kind).into(),
+                whirl_name(m.whirl).into(),
+                format!("{:.3}", m.natural_frequency_rad_s[0]),
+                format!(
+                    "{:.3}",
+                    m.natural_frequency_rad_s
+                        .last()
+                        .copied()
+                        .unwrap_or(f64::NAN)
+                ),
+                format!("{:.4}", min_ld),
+                format!("{:.3}", m.min_mac),
+            ]
+        })
+        .collect();
+    s.push_str(&render(
+        &[
+            "mode",
+            "kind",
+            "whirl",
+            "wn first rad/s",
+            "wn last rad/s",
+            "min log dec",
+            "min MAC",
+        ],
+        &rows,
+    ));
+    s.push_str("\nCritical speeds (damped frequency = order × speed)\n\n");
+    let rows: Vec<Vec<String>> = c
+        .critical_speeds
+        .iter()
+        .map(|k| {
+            vec![
+                format!("{}X", k.order),
+                format!("{:.1}", k.speed_rpm),
+                format!("{:.4}", k.speed_rad_s),
+                k.mode.to_string(),
+                whirl_name(k.whirl).into(),
+                kind_name(k.kind).into(),
+                format!("{:.4}", k.log_dec),
+            ]
+        })
+        .collect();
+    s.push_str(&render(
+        &["order", "rpm", "rad/s", "mode", "whirl", "kind", "log dec"],
+        &rows,
+    ));
+    s
+}
+
+/// The undamped critical speed map as a table (rpm).
+pub fn ucs_table(u: &UcsResult) -> String {
+    let mut header = vec!["k N/m".to_string()];
+    header.extend((0..u.critical_speeds_rad_s.len()).map(|i| format!("crit {} rpm", i + 1)));
+    let rows: Vec<Vec<String>> = u
+        .stiffness_n_m
+        .iter()
+        .enumerate()
+        .map(|(i, k)| {
+            let mut r = vec![format!("{k:.4e}")];
+            r.extend(
+                u.critical_speeds_rad_s
+                    .iter()
+                    .map(|m| format!("{:.1}", rad_s_to_rpm(m[i]))),
+            );
+            r
+        })
+        .collect();
+    let h: Vec<&str> = header.iter().map(String::as_str).collect();
+    format!(
+        "Undamped critical speed map (forward synchronous)\n\n{}",
+        render(&h, &rows)
+    )
+}
