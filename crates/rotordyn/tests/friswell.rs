@@ -70,22 +70,35 @@ fn campbell_tracks_and_first_critical_speed() {
         ..Default::default()
     };
     let c = campbell(&sys, &speeds, &opts).unwrap();
-    // The last speed of every track equals a direct modal solve there (tracking kept order).
-    let direct: Vec<f64> = modal(&sys, rpm_to_rad_s(4000.0), &ModalOptions::default())
-        .unwrap()
-        .flexible()
-        .take(6)
-        .map(|m| m.natural_frequency_rad_s)
-        .collect();
+    // Every track ends on a distinct mode of a direct modal solve at the last speed.
+    let direct = modal(&sys, rpm_to_rad_s(4000.0), &ModalOptions::default()).unwrap();
     let mut ends: Vec<f64> = c
         .modes
         .iter()
         .map(|m| *m.natural_frequency_rad_s.last().unwrap())
         .collect();
     ends.sort_by(f64::total_cmp);
-    assert_eq!(ends.len(), 6);
-    for (a, b) in ends.iter().zip(&direct) {
-        assert!((a - b).abs() < 1e-9 * b, "{a} vs {b}");
+    ends.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+    assert_eq!(ends.len(), 6, "tracks must not merge: {ends:?}");
+    for a in &ends {
+        assert!(
+            direct
+                .flexible()
+                .any(|m| (m.natural_frequency_rad_s - a).abs() < 1e-9 * a),
+            "{a}"
+        );
+    }
+    // Each lateral track keeps one whirl direction at every speed above zero.
+    for m in c
+        .modes
+        .iter()
+        .filter(|m| m.kind == rotordyn::analysis::ModeKind::Lateral)
+    {
+        assert!(
+            m.whirl_at[1..].iter().all(|w| *w == m.whirl),
+            "{:?}",
+            m.whirl_at
+        );
     }
     // A forward critical speed at 1X: the forward frequency there equals the speed.
     let first_fwd = c

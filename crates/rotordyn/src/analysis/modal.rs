@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use crate::assembly::{Dof, DofGroup, DofMap, RotorSystem};
 use crate::error::Result;
-use crate::linalg::eig::dense_quadratic_eigen;
+use crate::linalg::eig::block_quadratic_eigen;
 
 /// Direction of whirl of a lateral mode relative to the spin (+z, x toward y).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -229,7 +229,7 @@ pub fn modal(sys: &RotorSystem, speed: f64, opts: &ModalOptions) -> Result<Modal
             d[(i, j)] += speed * mats.g[(i, j)];
         }
     }
-    let eig = dense_quadratic_eigen(&mats.m, &d, &mats.k)?;
+    let eig = block_quadratic_eigen(&mats.m, &d, &mats.k)?;
     let scale = frequency_scale(&mats.m, &mats.k);
     let rigid_tol = 1e-6 * scale;
     let groups = sys.dofs.groups();

@@ -31,6 +31,57 @@ fn mass_solve(m: &Mat<f64>, rhs: &Mat<f64>) -> Result<Mat<f64>> {
     }
 }
 
+/// Balances `a` in place by a diagonal similarity D⁻¹AD with powers of two (Parlett &
+/// Reinsch 1969), so that row and column norms match; returns D.
+///
+/// The state matrix of a finite-element rotor mixes translations and rotations and has
+/// entries of order ω_max² beside ones; without balancing, the eigenvalue iteration loses
+/// about eps·ω_max² of absolute accuracy, which is visible on the lowest modes.
+pub fn balance(a: &mut Mat<f64>) -> Vec<f64> {
+    let n = a.nrows();
+    let mut d = vec![1.0; n];
+    for _sweep in 0..50 {
+        let mut converged = true;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in 0..n {
+                if j != i {
+                    c += a[(j, i)].abs();
+                    r += a[(i, j)].abs();
+                }
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let mut f = 1.0;
+            let s = c + r;
+            let (mut cc, mut rr) = (c, r);
+            while cc < rr / 2.0 {
+                cc *= 2.0;
+                rr /= 2.0;
+                f *= 2.0;
+            }
+            while cc >= rr * 2.0 {
+                cc /= 2.0;
+                rr *= 2.0;
+                f /= 2.0;
+            }
+            if cc + rr < 0.95 * s {
+                converged = false;
+                d[i] *= f;
+                for j in 0..n {
+                    a[(i, j)] /= f;
+                    a[(j, i)] *= f;
+                }
+            }
+        }
+        if converged {
+            break;
+        }
+    }
+    d
+}
+
 /// All eigenpairs of (λ²M + λD + K) x = 0 through the dense 2n×2n state matrix.
 pub fn dense_quadratic_eigen(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result<QuadraticEigen> {
     let n = m.nrows();
@@ -44,6 +95,7 @@ pub fn dense_quadratic_eigen(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result
             a[(n + i, n + j)] = -md[(i, j)];
         }
     }
+    let scale = balance(&mut a);
     let evd = a
         .eigen()
         .map_err(|e| Error::Numerical(format!("eigenvalue iteration did not converge: {e:?}")))?;
@@ -53,8 +105,113 @@ pub fn dense_quadratic_eigen(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result
     let mut vectors = Mat::<c64>::zeros(n, 2 * n);
     for j in 0..2 * n {
         for i in 0..n {
-            vectors[(i, j)] = u[(i, j)];
+            vectors[(i, j)] = u[(i, j)] * scale[i];
         }
     }
     Ok(QuadraticEigen { values, vectors })
+}
+
+/// Groups of DOFs that no nonzero of M, D or K couples to each other (connected components of
+/// the coupling graph), each sorted.
+pub fn uncoupled_blocks(mats: &[&Mat<f64>]) -> Vec<Vec<usize>> {
+    let n = mats[0].nrows();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(p: &mut [usize], mut i: usize) -> usize {
+        while p[i] != i {
+            p[i] = p[p[i]];
+            i = p[i];
+        }
+        i
+    }
+    for a in mats {
+        for j in 0..n {
+            for i in 0..n {
+                if i != j && a[(i, j)] != 0.0 {
+                    let (ri, rj) = (root(&mut parent, i), root(&mut parent, j));
+                    if ri != rj {
+                        parent[ri.max(rj)] = ri.min(rj);
+                    }
+                }
+            }
+        }
+    }
+    let mut blocks: Vec<Vec<usize>> = Vec::new();
+    let mut slot = vec![usize::MAX; n];
+    for i in 0..n {
+        let r = root(&mut parent, i);
+        if slot[r] == usize::MAX {
+            slot[r] = blocks.len();
+            blocks.push(vec![]);
+        }
+        blocks[slot[r]].push(i);
+    }
+    blocks
+}
+
+/// Copies the rows and columns `idx` of `a`.
+pub fn submatrix(a: &Mat<f64>, idx: &[usize]) -> Mat<f64> {
+    Mat::from_fn(idx.len(), idx.len(), |i, j| a[(idx[i], idx[j])])
+}
+
+/// All eigenpairs of (λ²M + λD + K) x = 0, solving each uncoupled block of DOFs on its own.
+///
+/// Lateral, torsional and axial motion of a linear rotor are uncoupled unless blades couple
+/// them; solving the blocks apart is faster and avoids eigenvalue iterations on needlessly
+/// large, highly structured matrices.
+pub fn block_quadratic_eigen(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result<QuadraticEigen> {
+    let blocks = uncoupled_blocks(&[m, d, k]);
+    if blocks.len() == 1 {
+        return dense_quadratic_eigen(m, d, k);
+    }
+    let n = m.nrows();
+    let mut values = Vec::with_capacity(2 * n);
+    let mut vectors = Mat::<c64>::zeros(n, 2 * n);
+    for b in &blocks {
+        let e = dense_quadratic_eigen(&submatrix(m, b), &submatrix(d, b), &submatrix(k, b))?;
+        for (j, &v) in e.values.iter().enumerate() {
+            let col = values.len();
+            values.push(v);
+            for (i, &gi) in b.iter().enumerate() {
+                vectors[(gi, col)] = e.vectors[(i, j)];
+            }
+        }
+    }
+    Ok(QuadraticEigen { values, vectors })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blocks_give_the_same_eigenvalues_as_the_whole() {
+        let model = crate::model::examples::friswell_5_9_1(6);
+        let sys = crate::assembly::RotorSystem::assemble(&model).unwrap();
+        let mats = sys.matrices_at(300.0);
+        let d = Mat::from_fn(sys.n(), sys.n(), |i, j| {
+            mats.c[(i, j)] + 300.0 * mats.g[(i, j)]
+        });
+        let blocks = uncoupled_blocks(&[&mats.m, &d, &mats.k]);
+        // Lateral, torsion and axial are three separate blocks.
+        assert_eq!(blocks.len(), 3);
+        let whole = dense_quadratic_eigen(&mats.m, &d, &mats.k).unwrap();
+        let split = block_quadratic_eigen(&mats.m, &d, &mats.k).unwrap();
+        let key = |v: &Vec<c64>| {
+            let mut s: Vec<(f64, f64)> = v
+                .iter()
+                .filter(|l| l.norm() > 1.0)
+                .map(|l| (l.im, l.re))
+                .collect();
+            s.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            s
+        };
+        let (a, b) = (key(&whole.values), key(&split.values));
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(&b) {
+            assert!(
+                (x.0 - y.0).abs() < 1e-8 * x.0.abs().max(1.0),
+                "{x:?} vs {y:?}"
+            );
+        }
+    }
 }

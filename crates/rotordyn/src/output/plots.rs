@@ -53,7 +53,8 @@ fn whirl_style(w: Whirl) -> (&'static str, Style) {
     }
 }
 
-/// Campbell diagram: damped frequencies and order lines against speed, critical speeds marked.
+/// Campbell diagram: damped frequencies and order lines against speed, critical speeds marked
+/// (headroom above the highest frequency keeps the legend off the data).
 pub fn campbell_svg(c: &CampbellResult, orders: &[f64], speed_unit: SpeedAxis) -> String {
     let u = |w: f64| speed_unit.from_rad_s(w);
     let xs: Vec<f64> = c.speeds_rad_s.iter().map(|&w| u(w)).collect();
@@ -73,7 +74,7 @@ pub fn campbell_svg(c: &CampbellResult, orders: &[f64], speed_unit: SpeedAxis) -
         format!("rotor speed [{unit}]"),
         format!("damped frequency [{unit}]"),
     )
-    .with_y_range(0.0, if fmax > 0.0 { 1.05 * fmax } else { 1.0 });
+    .with_y_range(0.0, if fmax > 0.0 { 1.3 * fmax } else { 1.0 });
     if x1 > x0 {
         chart = chart.with_x_range(x0, x1);
     }
@@ -91,7 +92,7 @@ pub fn campbell_svg(c: &CampbellResult, orders: &[f64], speed_unit: SpeedAxis) -
         } else {
             (x1, k * x1)
         };
-        chart.annotate(xl, yl, label, "#555555");
+        chart.label_line((x0, k * x0), (xl, yl), label, "#555555");
     }
     let mut shown = vec![];
     for m in &c.modes {

@@ -130,6 +130,8 @@ pub struct Annotation {
     pub text: String,
     /// SVG colour.
     pub color: String,
+    /// Other end of a straight line the note labels: the note may slide toward it to clear the legend.
+    pub along: Option<(f64, f64)>,
 }
 
 /// A 2-D line/scatter chart.
@@ -459,6 +461,25 @@ impl Chart {
             y,
             text: text.into(),
             color: color.to_string(),
+            along: None,
+        });
+        self
+    }
+
+    /// Appends a label for the straight line `from`–`to`, placed near `to` but clear of the legend.
+    pub fn label_line(
+        &mut self,
+        from: (f64, f64),
+        to: (f64, f64),
+        text: impl Into<String>,
+        color: &str,
+    ) -> &mut Chart {
+        self.annotations.push(Annotation {
+            x: to.0,
+            y: to.1,
+            text: text.into(),
+            color: color.to_string(),
+            along: Some(from),
         });
         self
     }
@@ -606,14 +627,21 @@ impl Chart {
     }
 
     fn annotations_svg(&self, out: &mut String, f: Frame, xa: Axis, ya: Axis) {
+        let to_px = |x: f64, y: f64| {
+            (xa.usable(x) && ya.usable(y)).then(|| {
+                let p = (
+                    f.left + xa.frac(x) * (f.right - f.left),
+                    f.bottom - ya.frac(y) * (f.bottom - f.top),
+                );
+                (p.0.clamp(-1e5, 1e5), p.1.clamp(-1e5, 1e5))
+            })
+        };
+        let legend = self.legend_rect(f);
         for a in &self.annotations {
-            if !(xa.usable(a.x) && ya.usable(a.y)) {
-                continue;
-            }
-            let x =
-                (f.left + xa.frac(a.x) * (f.right - f.left)).clamp(f.left + 40.0, f.right - 4.0);
-            let y =
-                (f.bottom - ya.frac(a.y) * (f.bottom - f.top)).clamp(f.top + 14.0, f.bottom - 4.0);
+            let Some(end) = to_px(a.x, a.y) else { continue };
+            let start = a.along.and_then(|(x, y)| to_px(x, y));
+            let width = 6.5 * a.text.chars().count() as f64;
+            let (x, y) = place_label(end, start, width, f, legend);
             let _ = writeln!(
                 out,
                 r#"<text x="{}" y="{}" font-size="11" text-anchor="end" fill="{}">{}</text>"#,
@@ -625,6 +653,17 @@ impl Chart {
         }
     }
 
+    /// Legend entries and their box (x, y, width, height) in px.
+    fn legend_rect(&self, f: Frame) -> Option<(f64, f64, f64, f64)> {
+        let entries = self
+            .series
+            .iter()
+            .filter(|s| s.style.in_legend && !s.name.is_empty());
+        let (n, chars) = entries.fold((0, 0), |(n, c), s| (n + 1, c.max(s.name.chars().count())));
+        let (bw, bh) = (44.0 + 6.5 * chars as f64, 8.0 + 18.0 * n as f64);
+        (n > 0).then_some((f.right - bw - 8.0, f.top + 8.0, bw, bh))
+    }
+
     fn legend_svg(&self, out: &mut String, f: Frame) {
         let entries: Vec<&Series> = self
             .series
@@ -634,13 +673,9 @@ impl Chart {
         if entries.is_empty() {
             return;
         }
-        let chars = entries
-            .iter()
-            .map(|s| s.name.chars().count())
-            .max()
-            .unwrap_or(0) as f64;
-        let (bw, bh) = (44.0 + 6.5 * chars, 8.0 + 18.0 * entries.len() as f64);
-        let (x0, y0) = (f.right - bw - 8.0, f.top + 8.0);
+        let Some((x0, y0, bw, bh)) = self.legend_rect(f) else {
+            return;
+        };
         let _ = writeln!(
             out,
             r##"<g font-size="12"><rect x="{}" y="{}" width="{}" height="{}" fill="white" fill-opacity="0.85" stroke="#999999"/>"##,
@@ -676,6 +711,44 @@ impl Chart {
         }
         out.push_str("</g>\n");
     }
+}
+
+/// Baseline-end position of a right-aligned label near `end`, sliding toward `start` (if any)
+/// until it fits in the frame and clears the legend box.
+fn place_label(
+    end: (f64, f64),
+    start: Option<(f64, f64)>,
+    width: f64,
+    f: Frame,
+    legend: Option<(f64, f64, f64, f64)>,
+) -> (f64, f64) {
+    let clamp = |(x, y): (f64, f64)| {
+        (
+            x.clamp(f.left + 4.0 + width, f.right - 4.0),
+            y.clamp(f.top + 14.0, f.bottom - 4.0),
+        )
+    };
+    let clear = |(x, y): (f64, f64)| {
+        legend.is_none_or(|(lx, ly, lw, lh)| {
+            x < lx || x - width > lx + lw || y - 11.0 > ly + lh || y < ly
+        })
+    };
+    let Some(start) = start else {
+        return clamp((end.0 - 4.0, end.1));
+    };
+    let inside = |(x, y): (f64, f64)| {
+        x - width >= f.left + 4.0 && x <= f.right && y - 11.0 >= f.top + 2.0 && y <= f.bottom
+    };
+    (0..=50)
+        .map(|i| {
+            let t = i as f64 / 50.0;
+            (
+                end.0 + t * (start.0 - end.0) - 4.0,
+                end.1 + t * (start.1 - end.1),
+            )
+        })
+        .find(|&p| inside(p) && clear(p))
+        .unwrap_or_else(|| clamp((end.0 - 4.0, end.1)))
 }
 
 /// Polylines (broken at unusable points) and markers of one series.
@@ -723,7 +796,7 @@ pub(crate) mod tests {
         }
         let mut stack: Vec<String> = vec![];
         let mut rest = svg;
-        while let Some(i) = rest.find(|c| c == '<' || c == '&') {
+        while let Some(i) = rest.find(['<', '&']) {
             check_text(&rest[..i])?;
             rest = &rest[i..];
             if rest.starts_with('&') {
@@ -737,7 +810,7 @@ pub(crate) mod tests {
             let end = rest.find('>').ok_or("unterminated tag")?;
             let tag = &rest[1..end];
             rest = &rest[end + 1..];
-            if tag.matches('"').count() % 2 != 0 || tag.contains('<') {
+            if !tag.matches('"').count().is_multiple_of(2) || tag.contains('<') {
                 return Err(format!("bad tag <{tag}>"));
             }
             let name = |t: &str| {
