@@ -80,14 +80,11 @@ pub fn bandwidths<T: Copy + PartialEq + Default>(a: &Mat<T>) -> (usize, usize) {
     let zero = T::default();
     let (mut kl, mut ku) = (0, 0);
     for j in 0..a.ncols() {
-        for i in 0..a.nrows() {
-            if a[(i, j)] != zero {
-                if i > j {
-                    kl = kl.max(i - j);
-                } else {
-                    ku = ku.max(j - i);
-                }
-            }
+        let col = a.col_as_slice(j);
+        if let Some(first) = col.iter().position(|v| *v != zero) {
+            let last = col.iter().rposition(|v| *v != zero).unwrap_or(first);
+            ku = ku.max(j.saturating_sub(first));
+            kl = kl.max(last.saturating_sub(j));
         }
     }
     (kl, ku)
@@ -172,18 +169,22 @@ impl<T: BandScalar> BandMatrix<T> {
             )));
         }
         let mut b = Self::zeros(n, kl, ku);
+        let ld = b.ld();
         for j in 0..n {
-            for i in 0..n {
-                let v = a[(i, j)];
-                if b.in_band(i, j) {
-                    let idx = b.index(i, j);
-                    b.data[idx] = v;
-                } else if v != T::ZERO {
-                    return Err(Error::Argument(format!(
-                        "entry ({i}, {j}) lies outside the band kl = {kl}, ku = {ku}"
-                    )));
-                }
+            let col = a.col_as_slice(j);
+            let i0 = j.saturating_sub(ku);
+            let i1 = (j + kl).min(n - 1);
+            if let Some(i) = col[..i0]
+                .iter()
+                .chain(&col[i1 + 1..])
+                .position(|v| *v != T::ZERO)
+            {
+                let i = if i < i0 { i } else { i - i0 + i1 + 1 };
+                return Err(Error::Argument(format!(
+                    "entry ({i}, {j}) lies outside the band kl = {kl}, ku = {ku}"
+                )));
             }
+            b.data[j * ld + ku + i0 - j..=j * ld + ku + i1 - j].copy_from_slice(&col[i0..=i1]);
         }
         Ok(b)
     }

@@ -328,6 +328,8 @@ impl BandSystem {
         let mut sigma = sigma0;
         let mut best = (sigma0, x.clone(), f64::INFINITY);
         let mut prev = f64::INFINITY;
+        let mut last = sigma0;
+        let mut settled = 0;
         for step in 0..=MAX_STEPS {
             self.apply(&x, w);
             let lambda = if step == 0 {
@@ -339,22 +341,34 @@ impl BandSystem {
             if res < best.2 {
                 best = (lambda, x.clone(), res);
             }
-            if res < REFINE_TOLERANCE || step == MAX_STEPS {
+            if step == MAX_STEPS {
                 break;
             }
-            if step > fixed_steps + 3 && res > 0.5 * prev {
+            if res < REFINE_TOLERANCE {
+                // The residual is normwise; low modes of stiff FE models gain accuracy in λ
+                // for a step or two beyond it, until λ settles.
+                settled += 1;
+                if settled > 2 || (lambda - last).norm() <= 1e-14 * lambda.norm() {
+                    break;
+                }
+            } else if step > fixed_steps + 3 && res > 0.5 * prev {
                 break; // stagnation at the attainable accuracy
             }
             prev = res;
-            if step >= fixed_steps {
-                sigma = lambda;
-            }
-            let (s2, tm, td, tk) = (sigma * sigma, &self.m.data, &self.d.data, &self.k.data);
-            for (i, t) in w.t.data.iter_mut().enumerate() {
-                *t = s2 * tm[i] + sigma * td[i] + tk[i];
-            }
-            if w.lu.factor(&w.t).is_err() {
-                break; // σ is an eigenvalue to working precision
+            last = lambda;
+            // Once converged, further steps reuse the factors: σ is then so close to λ that
+            // fixed-shift inverse iteration converges at once.
+            if settled == 0 || step == 0 {
+                if step >= fixed_steps {
+                    sigma = lambda;
+                }
+                let (s2, tm, td, tk) = (sigma * sigma, &self.m.data, &self.d.data, &self.k.data);
+                for (i, t) in w.t.data.iter_mut().enumerate() {
+                    *t = s2 * tm[i] + sigma * td[i] + tk[i];
+                }
+                if w.lu.factor(&w.t).is_err() {
+                    break; // σ is an eigenvalue to working precision
+                }
             }
             // a = x, b = v: T(σ) x' = −M v − D x − σ M x, v' = x + σ x'.
             self.m.mul_vec(&v, &mut w.mv);
@@ -609,17 +623,28 @@ mod tests {
         (mats.m, d, mats.k)
     }
 
-    /// Oscillating eigenvalues of the dense solver, by |λ|.
-    fn dense_oscillating(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Vec<c64> {
-        let e = dense_quadratic_eigen(m, d, k).unwrap();
+    /// Oscillating eigenvalues of the dense solver, by |λ|, optionally with λ = sμ scaled.
+    fn dense_oscillating(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>, scaled: bool) -> Vec<c64> {
         let s = frequency_scale(m, k);
+        let g = if scaled { s } else { 1.0 };
+        let ms = Mat::from_fn(m.nrows(), m.ncols(), |i, j| g * g * m[(i, j)]);
+        let ds = Mat::from_fn(m.nrows(), m.ncols(), |i, j| g * d[(i, j)]);
+        let e = dense_quadratic_eigen(&ms, &ds, k).unwrap();
         let mut v: Vec<c64> = e
             .values
             .into_iter()
+            .map(|l| l * g)
             .filter(|l| l.norm() >= RIGID_FRACTION * s && l.im > OSCILLATING_FRACTION * s)
             .collect();
         v.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
         v
+    }
+
+    fn osc_err(a: &[c64], b: &[c64]) -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(a, b)| (a - b).norm() / b.norm())
+            .fold(0.0, f64::max)
     }
 
     fn dense_rigid_count(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> usize {
@@ -645,7 +670,11 @@ mod tests {
         for &speed in speeds {
             let (m, d, k) = damping(&sys, speed);
             let out = lowest_quadratic_eigen_detailed(&m, &d, &k, n_wanted, &basis).unwrap();
-            let dense = dense_oscillating(&m, &d, &k);
+            let dense = dense_oscillating(&m, &d, &k, true);
+            let plain = dense_oscillating(&m, &d, &k, false);
+            let plain_err = osc_err(&out.eigen.values[out.n_rigid..], &plain);
+            eprintln!("n = {n}, speed {speed}: unscaled dense differs by {plain_err:.1e}");
+            assert!(plain_err < 1e-7, "unscaled dense differs by {plain_err:e}");
             assert_eq!(
                 out.n_rigid,
                 dense_rigid_count(&m, &d, &k),
@@ -804,76 +833,6 @@ mod tests {
                 "n = {n}: basis ({} vectors) {t_basis:?}, reduced per speed {t_red:?}, dense {t_dense:?}",
                 basis.len()
             );
-        }
-    }
-}
-#[cfg(test)]
-mod experiment {
-    use super::*;
-    use crate::assembly::RotorSystem;
-    use crate::model::examples;
-    #[test]
-    fn accuracy_experiment() {
-        for el in [6, 24, 36] {
-            let sys = RotorSystem::assemble(&examples::friswell_5_9_1(el)).unwrap();
-            let mats = sys.matrices_at(0.0);
-            let (m, k) = (&mats.m, &mats.k);
-            let n = sys.n();
-            let d = Mat::<f64>::zeros(n, n);
-            // exact from sym eigen
-            let llt = m.llt(Side::Lower).unwrap();
-            let l = llt.L();
-            let mut x = k.clone();
-            solve_lower_triangular_in_place(l, x.as_mut(), Par::Seq);
-            let mut a = x.transpose().to_owned();
-            solve_lower_triangular_in_place(l, a.as_mut(), Par::Seq);
-            let a = Mat::from_fn(n, n, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
-            let w: Vec<f64> = a.self_adjoint_eigenvalues(Side::Lower).unwrap();
-            let exact: Vec<f64> = w
-                .iter()
-                .filter(|&&v| v > 1.0)
-                .map(|v| v.sqrt())
-                .take(6)
-                .collect();
-            let s = frequency_scale(m, k);
-            for gamma in [1.0, s] {
-                let t0 = std::time::Instant::now();
-                let m2 = Mat::from_fn(n, n, |i, j| gamma * gamma * m[(i, j)]);
-                let e = dense_quadratic_eigen(&m2, &d, k).unwrap();
-                let mut v: Vec<(c64, usize)> = e
-                    .values
-                    .iter()
-                    .enumerate()
-                    .map(|(j, l)| (l * gamma, j))
-                    .filter(|(l, _)| l.im > 1e-3)
-                    .collect();
-                v.sort_by(|a, b| a.0.norm().total_cmp(&b.0.norm()));
-                let errs: Vec<String> = v
-                    .iter()
-                    .step_by(2)
-                    .take(6)
-                    .zip(&exact)
-                    .map(|((l, j), w)| {
-                        let xj: Vec<c64> = (0..n).map(|i| e.vectors[(i, *j)]).collect();
-                        format!(
-                            "{:.1e}/{:.1e}",
-                            (l - c64::new(0.0, *w)).norm() / w,
-                            residual(m, &d, k, *l, &xj)
-                        )
-                    })
-                    .collect();
-                eprintln!("el {el} gamma {gamma:.3e}: {errs:?} {:?}", t0.elapsed());
-            }
-            let basis = ReducedBasis::new(m, &[k.clone()], 36).unwrap();
-            let out = lowest_quadratic_eigen_detailed(m, &d, k, 12, &basis).unwrap();
-            let errs: Vec<String> = out.eigen.values[out.n_rigid..]
-                .iter()
-                .step_by(2)
-                .zip(&exact)
-                .zip(out.residuals[out.n_rigid..].iter().step_by(2))
-                .map(|((l, w), r)| format!("{:.1e}/{:.1e}", (l - c64::new(0.0, *w)).norm() / w, r))
-                .collect();
-            eprintln!("el {el} reduced: {errs:?}");
         }
     }
 }

@@ -3,6 +3,7 @@
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
+use super::validate::{non_negative, positive};
 use super::{
     Bearing, BearingKind, Coefficient, Disk, DofSelection, Material, Model, PointMass, ShaftElement,
 };
@@ -182,6 +183,21 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
     let mut materials = BTreeMap::new();
     for (name, m) in &f.materials {
         let loc = format!("{origin}: material '{name}'");
+        positive(&loc, "E", m.e)?;
+        positive(&loc, "rho", m.rho)?;
+        if let Some(g) = m.g {
+            positive(&loc, "G", g)?;
+        }
+        if let Some(nu) = m.nu {
+            if !(nu > -1.0 && nu < 0.5) {
+                return Err(Error::invalid(
+                    &loc,
+                    "nu",
+                    nu,
+                    "must be a Poisson's ratio in (−1, 0.5)",
+                ));
+            }
+        }
         let g = match (m.g, m.nu) {
             (Some(g), None) => g,
             (None, Some(nu)) => m.e / (2.0 * (1.0 + nu)),
@@ -202,6 +218,15 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
                 ))
             }
         };
+        let nu = m.e / (2.0 * g) - 1.0;
+        if m.g.is_some() && !(nu > -1.0 && nu < 0.5) {
+            return Err(Error::invalid(
+                &loc,
+                "G",
+                g,
+                format!("E/(2G) − 1 = {nu:.4} must be a Poisson's ratio in (−1, 0.5)"),
+            ));
+        }
         materials.insert(
             name.clone(),
             Material {
@@ -233,9 +258,44 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         if s.elements < 1 {
             return Err(Error::invalid(&loc, "elements", s.elements, "must be ≥ 1"));
         }
+        let (odr, idr) = (s.od_right.unwrap_or(s.od), s.id_right.unwrap_or(s.id));
+        positive(&loc, "length", s.length)?;
+        positive(&loc, "od", s.od)?;
+        non_negative(&loc, "id", s.id)?;
+        if s.id >= s.od {
+            return Err(Error::invalid(
+                &loc,
+                "id",
+                s.id,
+                format!(
+                    "inner diameter must be below the outer diameter od = {}",
+                    s.od
+                ),
+            ));
+        }
+        if s.od_right.is_some() {
+            positive(&loc, "od_right", odr)?;
+        }
+        if s.id_right.is_some() {
+            non_negative(&loc, "id_right", idr)?;
+        }
+        if idr >= odr {
+            let (field, v) = if s.id_right.is_some() {
+                ("id_right", idr)
+            } else {
+                ("od_right", odr)
+            };
+            return Err(Error::invalid(
+                &loc,
+                field,
+                v,
+                format!(
+                    "at the right end the inner diameter ({idr}) must be below the outer diameter ({odr})"
+                ),
+            ));
+        }
         let mat = material(&loc, &s.material)?;
         let n = s.elements as usize;
-        let (odr, idr) = (s.od_right.unwrap_or(s.od), s.id_right.unwrap_or(s.id));
         for j in 0..n {
             let (a, b) = (j as f64 / n as f64, (j + 1) as f64 / n as f64);
             let lerp = |l: f64, r: f64, t: f64| l + (r - l) * t;
@@ -265,11 +325,22 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
     for (i, d) in f.disk.iter().enumerate() {
         let loc = format!("{origin}: disk {i}");
         let nd = node(&loc, "node", d.node)?;
+        if nd >= ns && !shaft.is_empty() {
+            return Err(Error::invalid(
+                &loc,
+                "node",
+                nd,
+                format!("must be a shaft node (0..{})", ns - 1),
+            ));
+        }
         let tag = d.tag.clone().unwrap_or_else(|| format!("disk {i}"));
         let disk = match (d.mass, d.width, d.od) {
             (Some(m), None, None) => Disk {
                 node: nd,
-                mass: m,
+                mass: {
+                    positive(&loc, "mass", m)?;
+                    m
+                },
                 id: d.id.ok_or_else(|| {
                     Error::invalid(
                         &loc,
@@ -329,8 +400,15 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
     for (i, p) in f.point_mass.iter().enumerate() {
         let loc = format!("{origin}: point mass {i}");
         let (mx, my) = match (p.mass, p.mx, p.my) {
-            (Some(m), None, None) => (m, m),
-            (None, Some(mx), Some(my)) => (mx, my),
+            (Some(m), None, None) => {
+                positive(&loc, "mass", m)?;
+                (m, m)
+            }
+            (None, Some(mx), Some(my)) => {
+                positive(&loc, "mx", mx)?;
+                positive(&loc, "my", my)?;
+                (mx, my)
+            }
             _ => {
                 return Err(Error::invalid(
                     &loc,
@@ -351,6 +429,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
     let mut pedestal_nodes = BTreeMap::new();
     for (i, p) in f.pedestal.iter().enumerate() {
         let loc = format!("{origin}: pedestal {i} '{}'", p.name);
+        positive(&loc, "mass", p.mass)?;
         let nd = ns + i;
         if pedestal_nodes.insert(p.name.clone(), nd).is_some() {
             return Err(Error::invalid(
@@ -397,9 +476,26 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
                     })?)
                 }
             };
+            let increasing = |field: &str, s: &[f64]| -> Result<()> {
+                if s.windows(2).any(|w| w[1] <= w[0]) || s.iter().any(|v| !v.is_finite()) {
+                    return Err(Error::invalid(
+                        &loc,
+                        field,
+                        format!("{s:?}"),
+                        "speeds must be finite and strictly increasing",
+                    ));
+                }
+                Ok(())
+            };
             let speeds = match (b.speeds, b.speeds_rpm) {
-                (Some(s), None) => s,
-                (None, Some(s)) => s.into_iter().map(crate::units::rpm_to_rad_s).collect(),
+                (Some(s), None) => {
+                    increasing("speeds", &s)?;
+                    s
+                }
+                (None, Some(s)) => {
+                    increasing("speeds_rpm", &s)?;
+                    s.into_iter().map(crate::units::rpm_to_rad_s).collect()
+                }
                 (None, None) => vec![],
                 (Some(_), Some(_)) => {
                     return Err(Error::invalid(

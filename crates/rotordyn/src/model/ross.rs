@@ -214,7 +214,11 @@ fn shaft(c: &Ctx) -> Result<ShaftElement> {
     };
     Ok(ShaftElement {
         node: c.node("n")?,
-        length: c.num("L")?,
+        length: {
+            let l = c.num("L")?;
+            super::validate::positive(&c.loc, "L", l)?;
+            l
+        },
         id_left: c.num_or("idl", 0.0)?,
         od_left: c.num("odl")?,
         id_right: c.num_or("idr", 0.0)?,

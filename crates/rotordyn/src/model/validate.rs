@@ -1,9 +1,9 @@
 //! Checks of a model's values and references, with errors that name file, element and field.
 
-use super::{Bearing, Coefficient, Model};
+use super::{Bearing, BearingKind, Coefficient, Model};
 use crate::error::{Error, Result};
 
-fn positive(loc: &str, field: &str, v: f64) -> Result<()> {
+pub(super) fn positive(loc: &str, field: &str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
@@ -16,7 +16,7 @@ fn positive(loc: &str, field: &str, v: f64) -> Result<()> {
     }
 }
 
-fn non_negative(loc: &str, field: &str, v: f64) -> Result<()> {
+pub(super) fn non_negative(loc: &str, field: &str, v: f64) -> Result<()> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
@@ -29,7 +29,7 @@ fn non_negative(loc: &str, field: &str, v: f64) -> Result<()> {
     }
 }
 
-fn finite(loc: &str, field: &str, v: f64) -> Result<()> {
+pub(super) fn finite(loc: &str, field: &str, v: f64) -> Result<()> {
     if v.is_finite() {
         Ok(())
     } else {
@@ -37,14 +37,29 @@ fn finite(loc: &str, field: &str, v: f64) -> Result<()> {
     }
 }
 
-fn check_bearing(origin: &str, i: usize, b: &Bearing, model: &Model, n_nodes: usize) -> Result<()> {
-    let loc = format!("{origin}: bearing {i} '{}'", b.tag);
-    if b.node >= n_nodes {
+fn check_bearing(origin: &str, i: usize, b: &Bearing, model: &Model) -> Result<()> {
+    // `i` counts elements of the same kind, so it matches `[[bearing]]`/`[[seal]]`/`[[pedestal]]`.
+    let word = match b.kind {
+        BearingKind::Bearing => "bearing",
+        BearingKind::Seal => "seal",
+        BearingKind::Support => "support",
+    };
+    let loc = format!("{origin}: {word} {i} '{}'", b.tag);
+    let ns = model.n_shaft_nodes();
+    if b.node >= ns
+        && !model
+            .point_masses
+            .iter()
+            .any(|p| p.node == b.node && p.mx > 0.0 && p.my > 0.0)
+    {
         return Err(Error::invalid(
             &loc,
             "node",
             b.node,
-            format!("must be a node of the model (0..{})", n_nodes - 1),
+            format!(
+                "must be a shaft node (0..{}) or a support node with a point mass",
+                ns - 1
+            ),
         ));
     }
     if let Some(l) = b.link {
@@ -56,7 +71,6 @@ fn check_bearing(origin: &str, i: usize, b: &Bearing, model: &Model, n_nodes: us
                 "must differ from the bearing's own node",
             ));
         }
-        let ns = model.n_shaft_nodes();
         if l < ns {
             // A bearing between two shaft nodes is allowed (e.g. an intershaft bearing).
         } else if !model
@@ -131,6 +145,24 @@ impl Model {
             ));
         }
         let ns = self.n_shaft_nodes();
+        if ns - 1 > self.shaft.len() {
+            // More nodes than elements: there is a gap. Find it without a table of `ns` entries
+            // (a node number can be absurdly large).
+            let mut nodes: Vec<usize> = self.shaft.iter().map(|e| e.node).collect();
+            nodes.sort_unstable();
+            nodes.dedup();
+            let gap = nodes
+                .iter()
+                .enumerate()
+                .find(|(i, n)| *i != **n)
+                .map_or(nodes.len(), |(i, _)| i);
+            return Err(Error::invalid(
+                origin,
+                "shaft",
+                format!("no element starts at node {gap}"),
+                "shaft elements must connect nodes 0, 1, 2, … without gaps",
+            ));
+        }
         let mut covered = vec![None::<f64>; ns.saturating_sub(1)];
         for (i, e) in self.shaft.iter().enumerate() {
             let loc = format!("{origin}: shaft element {i} '{}'", e.tag);
@@ -203,7 +235,6 @@ impl Model {
             ));
         }
         let supports = self.support_nodes();
-        let n_nodes = supports.last().map_or(ns, |&m| m + 1).max(ns);
         for (i, d) in self.disks.iter().enumerate() {
             let loc = format!("{origin}: disk {i} '{}'", d.tag);
             if d.node >= ns {
@@ -239,8 +270,11 @@ impl Model {
                 ));
             }
         }
-        for (i, b) in self.bearings.iter().enumerate() {
-            check_bearing(origin, i, b, self, n_nodes)?;
+        let mut count = [0usize; 3];
+        for b in &self.bearings {
+            let k = &mut count[b.kind as usize];
+            check_bearing(origin, *k, b, self)?;
+            *k += 1;
         }
         for &s in &supports {
             if !self.point_masses.iter().any(|p| p.node == s) {
