@@ -5,7 +5,8 @@ use faer::c64;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::modal::{modal, ModalOptions, ModalResult, Mode, ModeKind, Whirl};
+use super::modal::{modal_with, ModalOptions, ModalResult, Mode, ModeKind, Whirl};
+use super::solver::EigenSolver;
 use crate::assembly::RotorSystem;
 use crate::error::{Error, Result};
 
@@ -153,12 +154,13 @@ pub fn campbell_with_progress(
     }
     let nt = opts.n_modes.max(1);
     let mo = ModalOptions {
-        n_modes: Some(2 * nt + 4),
+        n_modes: Some(nt + 4),
     };
+    let solver = EigenSolver::new(sys, speeds, mo.n_modes)?;
     let results: Vec<ModalResult> = speeds
         .par_iter()
         .map(|&s| {
-            let r = modal(sys, s, &mo);
+            let r = modal_with(&solver, sys, s, &mo);
             tick();
             r
         })
@@ -215,6 +217,7 @@ pub fn campbell_with_progress(
                     let shape = &flex[s][idx[t][s]].shape;
                     let (w, mode) = if opts.refine {
                         refine_crossing(
+                            &solver,
                             sys,
                             order,
                             (speeds[s], g0),
@@ -253,6 +256,7 @@ pub fn campbell_with_progress(
 /// Finds where the tracked mode's damped frequency equals `order`·Ω between two bracketing
 /// speeds by the Illinois variant of regula falsi, following the mode by MAC.
 fn refine_crossing(
+    solver: &EigenSolver,
     sys: &RotorSystem,
     order: f64,
     mut a: (f64, f64),
@@ -274,7 +278,7 @@ fn refine_crossing(
         } else {
             a.0 + (b.0 - a.0) * a.1 / (a.1 - b.1)
         };
-        let m = pick(&modal(sys, w, mo)?);
+        let m = pick(&modal_with(solver, sys, w, mo)?);
         let g = m.damped_frequency_rad_s - order * w;
         let done = (b.0 - a.0).abs() < 1e-10 * w.max(1.0) || g.abs() < 1e-11 * w.max(1.0);
         best = Some((w, m));

@@ -2,6 +2,7 @@
 
 pub mod campbell;
 pub mod modal;
+pub mod solver;
 pub mod ucs;
 
 pub use campbell::{campbell, CampbellOptions, CampbellResult, CriticalSpeed};

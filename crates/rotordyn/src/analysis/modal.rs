@@ -3,9 +3,9 @@
 use faer::{c64, Mat};
 use serde::Serialize;
 
+use super::solver::EigenSolver;
 use crate::assembly::{Dof, DofGroup, DofMap, RotorSystem};
 use crate::error::Result;
-use crate::linalg::eig::block_quadratic_eigen;
 
 /// Direction of whirl of a lateral mode relative to the spin (+z, x toward y).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -221,15 +221,20 @@ pub fn frequency_scale(m: &Mat<f64>, k: &Mat<f64>) -> f64 {
 
 /// Modes of the system at rotor speed `speed` (rad/s).
 pub fn modal(sys: &RotorSystem, speed: f64, opts: &ModalOptions) -> Result<ModalResult> {
+    let solver = EigenSolver::new(sys, &[speed], opts.n_modes)?;
+    modal_with(&solver, sys, speed, opts)
+}
+
+/// Modes at `speed` with a prepared [`EigenSolver`] (reused across a speed sweep).
+pub fn modal_with(
+    solver: &EigenSolver,
+    sys: &RotorSystem,
+    speed: f64,
+    opts: &ModalOptions,
+) -> Result<ModalResult> {
     let mats = sys.matrices_at(speed);
     let n = sys.n();
-    let mut d = mats.c.clone();
-    for i in 0..n {
-        for j in 0..n {
-            d[(i, j)] += speed * mats.g[(i, j)];
-        }
-    }
-    let eig = block_quadratic_eigen(&mats.m, &d, &mats.k)?;
+    let eig = solver.solve(speed)?;
     let scale = frequency_scale(&mats.m, &mats.k);
     let rigid_tol = 1e-6 * scale;
     let groups = sys.dofs.groups();
