@@ -257,3 +257,38 @@ fn critical_speeds_rise_with_bearing_stiffness() {
     // stiffer than the 1e6 N/m case.
     assert!(u.critical_speeds_rad_s[0].last().unwrap() > &u.critical_speeds_rad_s[0][0]);
 }
+
+#[test]
+fn rotor_on_a_pedestal_is_a_two_mass_chain() {
+    // Disk m1 on bearing k1 to a pedestal m2 on its own spring k2 to ground:
+    // m1 m2 ω⁴ − (m1 (k1 + k2) + m2 k1) ω² + k1 k2 = 0.
+    let (m1, m2, k1, k2) = (10.0, 20.0, 1e6, 4e6);
+    let mut model = jeffcott(k1, 0.0);
+    let support = model.n_shaft_nodes();
+    model.bearings[0].link = Some(support);
+    model.point_masses.push(rotordyn::model::PointMass {
+        node: support,
+        mx: m2,
+        my: m2,
+        tag: "pedestal".into(),
+    });
+    let mut ground = Bearing::isotropic(support, k2, 0.0, "pedestal spring");
+    ground.kind = rotordyn::model::BearingKind::Support;
+    model.bearings.push(ground);
+    model.validate("pedestal").unwrap();
+    let sys = RotorSystem::assemble(&model).unwrap();
+    let r = modal(&sys, 0.0, &ModalOptions::default()).unwrap();
+    let f: Vec<f64> = r.flexible().map(|m| m.natural_frequency_rad_s).collect();
+    let (a, b, c) = (m1 * m2, -(m1 * (k1 + k2) + m2 * k1), k1 * k2);
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    let want = [
+        ((-b - disc) / (2.0 * a)).sqrt(),
+        ((-b + disc) / (2.0 * a)).sqrt(),
+    ];
+    // x and y planes give each frequency twice; the stub's 3e-8 kg allows 1e-8 relative.
+    for (i, w) in want.iter().enumerate() {
+        for got in [f[2 * i], f[2 * i + 1]] {
+            assert!((got / w - 1.0).abs() < 1e-8, "mode {i}: {got} vs {w}");
+        }
+    }
+}

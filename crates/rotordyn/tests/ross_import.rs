@@ -45,15 +45,21 @@ fn with_ross_coefficients(model: &Model, result: &Value) -> Model {
     m
 }
 
-/// Compares the lowest `n` lateral natural frequencies with ROSS at every reference speed.
+/// Compares the lowest `n` lateral natural frequencies with ROSS at every reference speed,
+/// with all modes (dense eigensolver) and with a few modes (reduced-basis path on large blocks).
 fn compare(name: &str, n: usize, rel_tol: f64) {
+    compare_with(name, n, rel_tol, None);
+    compare_with(name, n, rel_tol, Some(n + 4));
+}
+
+fn compare_with(name: &str, n: usize, rel_tol: f64, n_modes: Option<usize>) {
     let model = Model::from_file(data(&format!("{name}.toml"))).unwrap();
     let reference = reference(name);
     for r in reference["results"].as_array().unwrap() {
         let speed = r["speed_rad_s"].as_f64().unwrap();
         let m = with_ross_coefficients(&model, r);
         let sys = RotorSystem::assemble(&m).unwrap();
-        let ours: Vec<f64> = modal(&sys, speed, &ModalOptions::default())
+        let ours: Vec<f64> = modal(&sys, speed, &ModalOptions { n_modes })
             .unwrap()
             .flexible()
             .filter(|m| m.kind == ModeKind::Lateral)

@@ -7,7 +7,7 @@ use faer::{c64, Mat};
 use crate::assembly::RotorSystem;
 use crate::error::Result;
 use crate::linalg::eig::{dense_quadratic_eigen, submatrix, uncoupled_blocks, QuadraticEigen};
-use crate::linalg::reduced::{default_basis_size, lowest_quadratic_eigen, ReducedBasis};
+use crate::linalg::reduced::{default_basis_size, lowest_quadratic_eigen_detailed, ReducedBasis};
 
 /// Blocks with more DOFs than this use the reduced solver when only some modes are wanted.
 pub const DENSE_LIMIT: usize = 120;
@@ -106,7 +106,10 @@ impl<'a> EigenSolver<'a> {
                     });
                     solved = match method {
                         Method::Reduced(basis) => {
-                            lowest_quadratic_eigen(&m, &d, &k, self.n_wanted.unwrap_or(0), basis)?
+                            let w = self.n_wanted.unwrap_or(0);
+                            let r = lowest_quadratic_eigen_detailed(&m, &d, &k, w, basis)?;
+                            accept_reduced(r)
+                                .map_or_else(|| dense_quadratic_eigen(&m, &d, &k), Ok)?
                         }
                         _ => dense_quadratic_eigen(&m, &d, &k)?,
                     };
@@ -141,4 +144,26 @@ impl<'a> EigenSolver<'a> {
         }
         Ok(QuadraticEigen { values, vectors })
     }
+}
+
+/// The refined eigenpairs of a reduced solve, or `None` when a pair failed to refine.
+///
+/// A projected estimate that is nearly real (ζ > 0.9) and does not refine to an oscillating
+/// pair is the shadow of an overdamped (real) eigenvalue of the full problem, which modal
+/// analysis does not report: it is dropped. Any other failure asks for a dense solve.
+fn accept_reduced(r: crate::linalg::reduced::LowestEigen) -> Option<QuadraticEigen> {
+    let keep: Vec<usize> = (0..r.eigen.values.len())
+        .filter(|&j| {
+            let l = r.eigen.values[j];
+            j < r.n_rigid || r.converged[j] || -l.re / l.norm() <= 0.9
+        })
+        .collect();
+    if keep.iter().any(|&j| j >= r.n_rigid && !r.converged[j]) {
+        return None;
+    }
+    let n = r.eigen.vectors.nrows();
+    Some(QuadraticEigen {
+        values: keep.iter().map(|&j| r.eigen.values[j]).collect(),
+        vectors: Mat::from_fn(n, keep.len(), |i, c| r.eigen.vectors[(i, keep[c])]),
+    })
 }
