@@ -25,6 +25,16 @@ pub fn kind_name(k: ModeKind) -> &'static str {
     }
 }
 
+/// Formats `x` with `prec` decimals, without a minus sign on values that round to zero.
+pub fn fixed(x: f64, prec: usize) -> String {
+    let t = format!("{x:.prec$}");
+    if t.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        t.trim_start_matches('-').to_string()
+    } else {
+        t
+    }
+}
+
 /// Renders rows with a header, right-aligned columns separated by two spaces.
 pub fn render(header: &[&str], rows: &[Vec<String>]) -> String {
     let mut w: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
@@ -86,8 +96,8 @@ pub fn modal_table(r: &ModalResult) -> String {
                         m.natural_frequency_rad_s / (2.0 * std::f64::consts::PI)
                     ),
                     format!("{:.4}", m.damped_frequency_rad_s),
-                    format!("{:.5}", m.damping_ratio),
-                    format!("{:.5}", m.log_dec),
+                    fixed(m.damping_ratio, 5),
+                    fixed(m.log_dec, 5),
                     whirl_name(m.whirl).into(),
                     kind_name(m.kind).into(),
                 ]
@@ -130,7 +140,7 @@ pub fn campbell_table(c: &CampbellResult) -> String {
                         .copied()
                         .unwrap_or(f64::NAN)
                 ),
-                format!("{:.4}", min_ld),
+                fixed(min_ld, 4),
                 format!("{:.3}", m.min_mac),
             ]
         })
@@ -159,7 +169,7 @@ pub fn campbell_table(c: &CampbellResult) -> String {
                 k.mode.to_string(),
                 whirl_name(k.whirl).into(),
                 kind_name(k.kind).into(),
-                format!("{:.4}", k.log_dec),
+                fixed(k.log_dec, 4),
             ]
         })
         .collect();
@@ -193,4 +203,14 @@ pub fn ucs_table(u: &UcsResult) -> String {
         "Undamped critical speed map (forward synchronous)\n\n{}",
         render(&h, &rows)
     )
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn no_negative_zero() {
+        assert_eq!(super::fixed(-1e-17, 5), "0.00000");
+        assert_eq!(super::fixed(-0.25, 2), "-0.25");
+        assert_eq!(super::fixed(3.14159, 2), "3.14");
+    }
 }
