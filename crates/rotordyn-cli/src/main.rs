@@ -1,5 +1,9 @@
 //! `rotordyn`: command line over the rotordyn library.
 
+mod cmd_blade;
+mod cmd_stability;
+mod cmd_static;
+mod cmd_unbalance;
 mod commands;
 
 use std::path::PathBuf;
@@ -79,6 +83,14 @@ enum Command {
         #[command(flatten)]
         output: OutputArgs,
     },
+    /// Natural frequencies of a clamped rotating tapered blade against speed (fan plot).
+    Blade(cmd_blade::BladeArgs),
+    /// Static deflection, bearing reactions and bending moment under gravity and loads.
+    Static(cmd_static::StaticArgs),
+    /// Level I stability: log decrement of the first forward mode against cross-coupling.
+    Stability(cmd_stability::StabilityArgs),
+    #[command(flatten)]
+    Forced(cmd_unbalance::Forced),
     /// Undamped critical speed map: critical speeds against bearing stiffness.
     Ucs {
         /// Model file (native or ROSS).
@@ -113,6 +125,10 @@ fn main() -> ExitCode {
             orders,
             output,
         } => commands::campbell(&model, &speeds, modes, &orders, &output),
+        Command::Blade(args) => cmd_blade::run(&args),
+        Command::Static(args) => cmd_static::run(&args),
+        Command::Stability(args) => cmd_stability::run(&args),
+        Command::Forced(c) => c.run(),
         Command::Ucs {
             model,
             stiffness,

@@ -62,6 +62,17 @@ fn main() {
             "modal_4000rpm_s": t_modal,
             "campbell_50_s": t_campbell,
             "campbell_50_no_refine_s": t_campbell_grid,
+            // bench_ross.py case unbalance_500: 1e-4 kg·m at node 29, 0–1200 rad/s, probe node 29.
+            "unbalance_500_s": (name == "compressor").then(|| {
+                use rotordyn::analysis::unbalance::{unbalance_response, Probe, Unbalance, UnbalanceOptions};
+                let o = UnbalanceOptions {
+                    unbalances: vec![Unbalance { node: 29, magnitude_kg_m: 1e-4, phase_deg: 0.0 }],
+                    speeds: rotordyn::units::linspace(0.0, 1200.0, 500),
+                    probes: vec![Probe { node: 29, angle_deg: 0.0 }],
+                    shape_speed: None,
+                };
+                best(repeat, || { unbalance_response(&sys, &o).expect("unbalance"); })
+            }),
         }));
     }
     println!("{}", serde_json::to_string_pretty(&out).unwrap());

@@ -1,9 +1,14 @@
 //! Analyses: each takes an assembled [`crate::assembly::RotorSystem`] and returns typed results.
 
+pub mod api684;
+pub mod blade_alone;
 pub mod campbell;
 pub mod modal;
 pub mod solver;
+pub mod stability;
+pub mod static_load;
 pub mod ucs;
+pub mod unbalance;
 
 pub use campbell::{campbell, CampbellOptions, CampbellResult, CriticalSpeed};
 pub use modal::{modal, ModalOptions, ModalResult, Mode, ModeKind, Whirl};

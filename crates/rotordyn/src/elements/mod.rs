@@ -4,6 +4,7 @@
 //! elements stack two such blocks.
 
 pub mod bearing;
+pub mod blade;
 pub mod disk;
 pub mod quadrature;
 pub mod section;

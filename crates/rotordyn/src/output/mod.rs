@@ -1,6 +1,7 @@
 //! Output of analysis results: tables for people, CSV, and SVG plots.
 
 pub mod csv_out;
+pub mod forced;
 pub mod plots;
 pub mod svg;
 pub mod table;

@@ -28,7 +28,10 @@ pub fn kind_name(k: ModeKind) -> &'static str {
 /// Formats `x` with `prec` decimals, without a minus sign on values that round to zero.
 pub fn fixed(x: f64, prec: usize) -> String {
     let t = format!("{x:.prec$}");
-    if t.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+    if t.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         t.trim_start_matches('-').to_string()
     } else {
         t

@@ -1,0 +1,229 @@
+//! `rotordyn blade`: natural frequencies of a clamped rotating tapered blade against speed.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{bail, Context, Result};
+use rotordyn::analysis::blade_alone::{blade_fan, BladeFanResult};
+use rotordyn::elements::blade::{BladeGeometry, Direction};
+use rotordyn::output::svg::{palette, Chart, Series, Stroke, Style};
+use rotordyn::output::table;
+use rotordyn::units;
+
+use crate::OutputArgs;
+
+/// Arguments of `rotordyn blade`.
+#[derive(clap::Args, Clone)]
+pub struct BladeArgs {
+    /// Blade length (root to tip), m.
+    #[arg(long)]
+    pub length: f64,
+    /// Radius of the blade root (disk radius), m.
+    #[arg(long, default_value_t = 0.0)]
+    pub root_radius: f64,
+    /// Width in the plane of rotation, m: B0 or B0:B1 (root:tip).
+    #[arg(long, value_name = "B0[:B1]")]
+    pub width: String,
+    /// Thickness along the spin axis, m: H0 or H0:H1 (root:tip).
+    #[arg(long, value_name = "H0[:H1]")]
+    pub thickness: String,
+    /// Young's modulus, Pa.
+    #[arg(long = "E", value_name = "PA")]
+    pub e: f64,
+    /// Shear modulus, Pa (default E/2.6, i.e. Poisson's ratio 0.3).
+    #[arg(long = "G", value_name = "PA")]
+    pub g: Option<f64>,
+    /// Density, kg/m³.
+    #[arg(long)]
+    pub rho: f64,
+    /// Number of blade beam elements.
+    #[arg(long, default_value_t = 20)]
+    pub elements: usize,
+    /// Bending direction: in-plane (plane of rotation, depth = width) or out-of-plane
+    /// (flapwise, depth = thickness).
+    #[arg(long, default_value = "in-plane")]
+    pub direction: String,
+    /// Speeds FROM:TO:COUNT, e.g. 0:10000rpm:21 (bare numbers are rpm).
+    #[arg(long)]
+    pub speeds: String,
+    /// Number of modes.
+    #[arg(long, default_value_t = 3)]
+    pub modes: usize,
+    /// Leave out shear deformation (Euler–Bernoulli with --no-rotary-inertia).
+    #[arg(long)]
+    pub no_shear: bool,
+    /// Leave out the sections' rotary inertia.
+    #[arg(long)]
+    pub no_rotary_inertia: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// Parses `A` or `A:B` (root:tip) into (root, tip).
+fn root_tip(flag: &str, text: &str) -> Result<(f64, f64)> {
+    let parse = |s: &str| -> Result<f64> {
+        s.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .with_context(|| format!("--{flag} '{text}': '{s}' is not a positive number in m"))
+    };
+    match text.split(':').collect::<Vec<_>>().as_slice() {
+        [a] => {
+            let a = parse(a)?;
+            Ok((a, a))
+        }
+        [a, b] => Ok((parse(a)?, parse(b)?)),
+        _ => bail!("--{flag} '{text}': expected ROOT or ROOT:TIP in m"),
+    }
+}
+
+/// Runs `rotordyn blade`.
+pub fn run(a: &BladeArgs) -> Result<()> {
+    let dir = match a.direction.as_str() {
+        "in-plane" | "inplane" | "chordwise" => Direction::InPlane,
+        "out-of-plane" | "outofplane" | "flapwise" => Direction::OutOfPlane,
+        other => bail!("--direction '{other}': expected in-plane or out-of-plane"),
+    };
+    let (b0, b1) = root_tip("width", &a.width)?;
+    let (h0, h1) = root_tip("thickness", &a.thickness)?;
+    let geo = BladeGeometry {
+        length: a.length,
+        root_radius: a.root_radius,
+        width_root: b0,
+        width_tip: b1,
+        thickness_root: h0,
+        thickness_tip: h1,
+        e: a.e,
+        g: a.g.unwrap_or(a.e / 2.6),
+        rho: a.rho,
+        elements: a.elements,
+        shear: !a.no_shear,
+        rotary_inertia: !a.no_rotary_inertia,
+    };
+    let speeds = units::parse_speed_range(&a.speeds)?;
+    let fan = blade_fan(&geo, dir, &speeds, a.modes)?;
+    if a.output.json {
+        println!("{}", serde_json::to_string_pretty(&fan)?);
+    } else {
+        print!("{}", fan_table(&fan));
+    }
+    if let Some(out) = &a.output.out {
+        std::fs::create_dir_all(out)
+            .with_context(|| format!("{}: cannot create directory", out.display()))?;
+        write(out, "blade_fan.csv", &fan_csv(&fan))?;
+        write(out, "blade_fan.svg", &fan_svg(&fan))?;
+    }
+    Ok(())
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> Result<()> {
+    let p = dir.join(name);
+    std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))
+}
+
+fn direction_name(d: Direction) -> &'static str {
+    match d {
+        Direction::InPlane => "in-plane",
+        Direction::OutOfPlane => "out-of-plane",
+    }
+}
+
+const HZ: f64 = 1.0 / (2.0 * std::f64::consts::PI);
+
+/// Rotating-frame frequencies (Hz) against speed; negative values are divergent modes.
+fn fan_table(f: &BladeFanResult) -> String {
+    let mut header = vec!["speed rpm".to_string(), "speed rad/s".to_string()];
+    header.extend((1..=f.frequencies_rad_s.len()).map(|m| format!("f{m} Hz")));
+    let rows: Vec<Vec<String>> = f
+        .speeds_rad_s
+        .iter()
+        .enumerate()
+        .map(|(i, &w)| {
+            let mut r = vec![table::fixed(units::rad_s_to_rpm(w), 1), table::fixed(w, 2)];
+            r.extend(
+                f.frequencies_rad_s
+                    .iter()
+                    .map(|t| table::fixed(t[i] * HZ, 3)),
+            );
+            r
+        })
+        .collect();
+    let h: Vec<&str> = header.iter().map(String::as_str).collect();
+    format!(
+        "Clamped blade, {} bending, natural frequencies in the rotating frame (negative: divergent)\n{}",
+        direction_name(f.direction),
+        table::render(&h, &rows)
+    )
+}
+
+fn fan_csv(f: &BladeFanResult) -> String {
+    let mut s = String::from("speed_rad_s,speed_rpm");
+    for m in 1..=f.frequencies_rad_s.len() {
+        let _ = write!(s, ",f{m}_rad_s,f{m}_hz");
+    }
+    s.push('\n');
+    for (i, &w) in f.speeds_rad_s.iter().enumerate() {
+        let _ = write!(s, "{w},{}", units::rad_s_to_rpm(w));
+        for t in &f.frequencies_rad_s {
+            let _ = write!(s, ",{},{}", t[i], t[i] * HZ);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Fan plot: frequencies (Hz) against speed (rpm) with engine-order lines 1–4.
+fn fan_svg(f: &BladeFanResult) -> String {
+    let rpm: Vec<f64> = f
+        .speeds_rad_s
+        .iter()
+        .map(|&w| units::rad_s_to_rpm(w))
+        .collect();
+    let top = f
+        .frequencies_rad_s
+        .iter()
+        .flatten()
+        .fold(0.0_f64, |a, &v| a.max(v * HZ));
+    let bottom = f
+        .frequencies_rad_s
+        .iter()
+        .flatten()
+        .fold(0.0_f64, |a, &v| a.min(v * HZ));
+    let mut c = Chart::new(
+        format!("Blade fan plot ({} bending)", direction_name(f.direction)),
+        "Speed (rpm)",
+        "Frequency in the rotating frame (Hz)",
+    );
+    for (m, t) in f.frequencies_rad_s.iter().enumerate() {
+        let pts = rpm.iter().zip(t).map(|(&x, &y)| (x, y * HZ)).collect();
+        c.push(Series::new(
+            format!("mode {}", m + 1),
+            pts,
+            Style::line(palette(m)),
+        ));
+    }
+    let (lo, hi) = (
+        rpm.first().copied().unwrap_or(0.0),
+        rpm.last().copied().unwrap_or(0.0),
+    );
+    if hi > lo {
+        for k in 1..=4 {
+            let k = k as f64;
+            // An engine order k line f = kΩ/2π, clipped to the frequency range shown.
+            let x_end = hi.min(top.max(1.0) * 60.0 / k);
+            if x_end <= lo {
+                continue;
+            }
+            let from = (lo, k * lo / 60.0);
+            let to = (x_end, k * x_end / 60.0);
+            let style = Style::line("#888888")
+                .with_stroke(Stroke::Dashed)
+                .with_width(1.0)
+                .in_legend(false);
+            c.push(Series::new(format!("{k}×"), vec![from, to], style));
+            c.label_line(from, to, format!("{k}×"), "#888888");
+        }
+    }
+    c.with_y_range(bottom * 1.1, top.max(1.0) * 1.1).to_svg()
+}

@@ -1,0 +1,202 @@
+//! `rotordyn stability`: level I stability sweep of destabilizing cross-coupling.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use rotordyn::analysis::stability::{
+    anticipated_cross_coupling, stability, stability_table, StabilityOptions, StabilityResult,
+    Stage,
+};
+use rotordyn::model::Model;
+use rotordyn::output::svg::{palette, Chart, Marker, Series, Stroke, Style};
+use rotordyn::units;
+
+use crate::OutputArgs;
+
+/// Arguments of `rotordyn stability`.
+#[derive(clap::Args)]
+pub struct StabilityArgs {
+    /// Model file (native or ROSS).
+    pub model: PathBuf,
+    /// Rotor speed of the assessment, normally the maximum continuous speed (rpm by default;
+    /// suffixes rpm, rad/s, hz).
+    #[arg(long)]
+    pub speed: String,
+    /// Shaft node carrying the cross-coupling (repeat to split it evenly, e.g. over the disks).
+    #[arg(long = "node", required = true)]
+    pub nodes: Vec<usize>,
+    /// Largest total cross-coupling of the sweep, N/m.
+    #[arg(long)]
+    pub q_max: f64,
+    /// Number of cross-coupling values from 0 to --q-max.
+    #[arg(long, default_value_t = 21)]
+    pub count: usize,
+    /// Stage for the anticipated cross-coupling: POWER_W:DIAMETER_M:HEIGHT_M[:DENSITY_RATIO]
+    /// (repeat per impeller; density ratio = discharge/suction, default 1).
+    #[arg(long = "stage", value_name = "P:D:H[:RHO]")]
+    pub stages: Vec<String>,
+    /// Alford/Wachel factor B_c: 3 for centrifugal impellers, 1.5 for axial stages and turbines.
+    #[arg(long, default_value_t = 3.0)]
+    pub bc: f64,
+    /// Anticipated cross-coupling q_A in N/m, instead of computing it from --stage.
+    #[arg(long, conflicts_with = "stages")]
+    pub q_anticipated: Option<f64>,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+fn parse_stage(text: &str) -> Result<Stage> {
+    let v: Vec<f64> = text
+        .split(':')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<std::result::Result<_, _>>()
+        .ok()
+        .unwrap_or_default();
+    match v.as_slice() {
+        [p, d, h] => Ok(Stage {
+            power_w: *p,
+            diameter_m: *d,
+            height_m: *h,
+            density_ratio: 1.0,
+        }),
+        [p, d, h, r] => Ok(Stage {
+            power_w: *p,
+            diameter_m: *d,
+            height_m: *h,
+            density_ratio: *r,
+        }),
+        _ => bail!(
+            "--stage '{text}': expected POWER_W:DIAMETER_M:HEIGHT_M[:DENSITY_RATIO], e.g. 2e6:0.35:0.02:1.4"
+        ),
+    }
+}
+
+/// Runs the stability sweep and prints or writes its results.
+pub fn run(a: &StabilityArgs) -> Result<()> {
+    let model = Model::from_file(&a.model)?;
+    let speed = units::parse_speed(&a.speed)?;
+    if !(a.q_max.is_finite() && a.q_max > 0.0) {
+        bail!(
+            "--q-max {}: must be a positive cross-coupling in N/m",
+            a.q_max
+        );
+    }
+    if a.count < 2 {
+        bail!(
+            "--count {}: at least 2 cross-coupling values are needed",
+            a.count
+        );
+    }
+    let q_anticipated = if let Some(q) = a.q_anticipated {
+        Some(q)
+    } else if a.stages.is_empty() {
+        None
+    } else {
+        let stages: Vec<Stage> = a
+            .stages
+            .iter()
+            .map(|s| parse_stage(s))
+            .collect::<Result<_>>()?;
+        Some(anticipated_cross_coupling(
+            &stages,
+            units::rad_s_to_rpm(speed),
+            a.bc,
+        )?)
+    };
+    let opts = StabilityOptions {
+        speed_rad_s: speed,
+        nodes: a.nodes.clone(),
+        q_values: units::linspace(0.0, a.q_max, a.count),
+        q_anticipated,
+    };
+    let r = stability(&model, &opts)?;
+    if a.output.json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+    } else {
+        print!("{}", stability_table(&r));
+    }
+    if let Some(dir) = &a.output.out {
+        write_files(dir, &r)?;
+    }
+    Ok(())
+}
+
+fn write_files(dir: &Path, r: &StabilityResult) -> Result<()> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("{}: cannot create directory", dir.display()))?;
+    let mut csv =
+        String::from("q_n_m,log_dec_forward,frequency_forward_rad_s,log_dec_backward,mac\n");
+    for p in &r.points {
+        let b = p.log_dec_backward.map_or(String::new(), |d| d.to_string());
+        writeln!(
+            csv,
+            "{},{},{},{},{}",
+            p.q_n_m, p.log_dec_forward, p.frequency_forward_rad_s, b, p.mac
+        )?;
+    }
+    let path = dir.join("stability.csv");
+    std::fs::write(&path, csv).with_context(|| format!("{}: cannot write", path.display()))?;
+    let path = dir.join("stability.svg");
+    std::fs::write(&path, stability_svg(r))
+        .with_context(|| format!("{}: cannot write", path.display()))
+}
+
+fn stability_svg(r: &StabilityResult) -> String {
+    let mut chart = Chart::new(
+        format!(
+            "Level I stability at {:.0} rpm",
+            units::rad_s_to_rpm(r.speed_rad_s)
+        ),
+        "cross-coupled stiffness q (N/m)",
+        "log decrement",
+    );
+    let fwd: Vec<(f64, f64)> = r
+        .points
+        .iter()
+        .map(|p| (p.q_n_m, p.log_dec_forward))
+        .collect();
+    chart.push(Series::new(
+        "first forward mode",
+        fwd,
+        Style::line(palette(0)),
+    ));
+    let bwd: Vec<(f64, f64)> = r
+        .points
+        .iter()
+        .filter_map(|p| Some((p.q_n_m, p.log_dec_backward?)))
+        .collect();
+    if !bwd.is_empty() {
+        chart.push(Series::new(
+            "first backward mode",
+            bwd,
+            Style::line(palette(1)),
+        ));
+    }
+    let q_last = r.points.last().map_or(1.0, |p| p.q_n_m);
+    chart.push(Series::new(
+        "level I minimum log dec 0.1",
+        vec![(0.0, 0.1), (q_last, 0.1)],
+        Style::line("#888888").with_stroke(Stroke::Dashed),
+    ));
+    chart.push(Series::new(
+        "zero",
+        vec![(0.0, 0.0), (q_last, 0.0)],
+        Style::line("#000000").with_width(0.8).in_legend(false),
+    ));
+    if let Some(q0) = r.q0_n_m {
+        chart.push(Series::new(
+            format!("q0 = {q0:.3e} N/m"),
+            vec![(q0, 0.0)],
+            Style::markers(palette(0), Marker::Square),
+        ));
+    }
+    if let Some(l) = &r.level_one {
+        chart.push(Series::new(
+            format!("q_A = {:.3e} N/m", l.q_anticipated_n_m),
+            vec![(l.q_anticipated_n_m, l.log_dec_at_q_anticipated)],
+            Style::markers(palette(3), Marker::Circle),
+        ));
+    }
+    chart.to_svg()
+}

@@ -1,0 +1,306 @@
+//! `rotordyn static`: deflection, bearing reactions and bending moment under gravity and loads.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use rotordyn::analysis::static_load::{
+    static_analysis, StaticLoad, StaticOptions, StaticResult, STANDARD_GRAVITY,
+};
+use rotordyn::assembly::RotorSystem;
+use rotordyn::model::{BearingKind, Model};
+use rotordyn::output::svg::{palette, Chart, Marker, Series, Stroke, Style};
+use rotordyn::output::table::{fixed, render};
+use rotordyn::units;
+
+use crate::OutputArgs;
+
+/// Arguments of `rotordyn static`.
+#[derive(clap::Args)]
+pub struct StaticArgs {
+    /// Model file (native or ROSS).
+    model: PathBuf,
+    /// Gravity magnitude in m/s², acting along −y.
+    #[arg(long, value_name = "G", conflicts_with_all = ["gravity_x", "gravity_y"])]
+    gravity: Option<f64>,
+    /// x component of gravity, m/s² (with --gravity-y; the other component defaults to 0).
+    #[arg(long, value_name = "GX", allow_negative_numbers = true)]
+    gravity_x: Option<f64>,
+    /// y component of gravity, m/s² (default −9.80665 when no gravity option is given).
+    #[arg(long, value_name = "GY", allow_negative_numbers = true)]
+    gravity_y: Option<f64>,
+    /// Static load NODE:FX:FY[:MX:MY] in N and N·m (repeatable).
+    #[arg(long = "load", value_name = "NODE:FX:FY", allow_hyphen_values = true)]
+    loads: Vec<String>,
+    /// Speed at which bearing coefficients are evaluated (rpm by default; rpm, rad/s, hz).
+    #[arg(long, default_value = "0")]
+    speed: String,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+fn parse_load(text: &str) -> Result<StaticLoad> {
+    let parts: Vec<&str> = text.split(':').collect();
+    let bad = || {
+        anyhow::anyhow!(
+            "--load '{text}': expected NODE:FX:FY or NODE:FX:FY:MX:MY \
+             (node index, forces in N, moments in N·m)"
+        )
+    };
+    if parts.len() != 3 && parts.len() != 5 {
+        return Err(bad());
+    }
+    let node: usize = parts[0].trim().parse().map_err(|_| bad())?;
+    let v: Vec<f64> = parts[1..]
+        .iter()
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|_| bad())?;
+    if !v.iter().all(|x| x.is_finite()) {
+        return Err(bad());
+    }
+    Ok(StaticLoad {
+        node,
+        fx: v[0],
+        fy: v[1],
+        mx: v.get(2).copied().unwrap_or(0.0),
+        my: v.get(3).copied().unwrap_or(0.0),
+    })
+}
+
+fn gravity(a: &StaticArgs) -> Result<[f64; 2]> {
+    let g = match (a.gravity, a.gravity_x, a.gravity_y) {
+        (Some(g), _, _) => [0.0, -g],
+        (None, None, None) => [0.0, -STANDARD_GRAVITY],
+        (None, x, y) => [x.unwrap_or(0.0), y.unwrap_or(0.0)],
+    };
+    if !g.iter().all(|v| v.is_finite()) {
+        bail!("--gravity: {g:?} is not a finite acceleration in m/s²");
+    }
+    Ok(g)
+}
+
+/// Runs the static analysis and prints or writes its results.
+pub fn run(a: &StaticArgs) -> Result<()> {
+    let model = Model::from_file(&a.model)?;
+    let sys = RotorSystem::assemble(&model)?;
+    let opts = StaticOptions {
+        gravity: gravity(a)?,
+        loads: a
+            .loads
+            .iter()
+            .map(|s| parse_load(s))
+            .collect::<Result<_>>()?,
+        speed: units::parse_speed(&a.speed)?,
+    };
+    let r = static_analysis(&model, &sys, &opts)?;
+    if a.output.json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+    } else {
+        print!("{}", static_table(&r));
+    }
+    if let Some(dir) = &a.output.out {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}: cannot create directory", dir.display()))?;
+        write(dir, "static.csv", &static_csv(&r))?;
+        write(dir, "reactions.csv", &reactions_csv(&r))?;
+        write(dir, "deflection.svg", &deflection_svg(&r))?;
+        write(dir, "bending_moment.svg", &moment_svg(&r))?;
+    }
+    Ok(())
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> Result<()> {
+    let p = dir.join(name);
+    std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))
+}
+
+fn kind_name(k: BearingKind) -> &'static str {
+    match k {
+        BearingKind::Bearing => "bearing",
+        BearingKind::Seal => "seal",
+        BearingKind::Support => "support",
+    }
+}
+
+/// Deflection table, reactions table and the largest bending moment.
+fn static_table(r: &StaticResult) -> String {
+    let mut s = format!(
+        "Static analysis: gravity ({}, {}) m/s², bearings at {:.4} rad/s ({:.1} rpm)\n\n",
+        r.gravity_m_s2[0],
+        r.gravity_m_s2[1],
+        r.speed_rad_s,
+        units::rad_s_to_rpm(r.speed_rad_s)
+    );
+    let rows: Vec<Vec<String>> = r
+        .nodes
+        .iter()
+        .map(|n| {
+            vec![
+                n.node.to_string(),
+                fixed(n.z_m, 4),
+                fixed(n.x_m * 1e6, 3),
+                fixed(n.y_m * 1e6, 3),
+                fixed(n.rx_rad * 1e6, 3),
+                fixed(n.ry_rad * 1e6, 3),
+            ]
+        })
+        .collect();
+    s.push_str(&render(
+        &[
+            "node",
+            "z [m]",
+            "x [µm]",
+            "y [µm]",
+            "rx [µrad]",
+            "ry [µrad]",
+        ],
+        &rows,
+    ));
+    if !r.support_nodes.is_empty() {
+        let rows: Vec<Vec<String>> = r
+            .support_nodes
+            .iter()
+            .map(|n| {
+                vec![
+                    n.node.to_string(),
+                    fixed(n.x_m * 1e6, 3),
+                    fixed(n.y_m * 1e6, 3),
+                ]
+            })
+            .collect();
+        s.push('\n');
+        s.push_str(&render(&["support node", "x [µm]", "y [µm]"], &rows));
+    }
+    let rows: Vec<Vec<String>> = r
+        .bearing_reactions
+        .iter()
+        .map(|b| {
+            vec![
+                b.tag.clone(),
+                kind_name(b.kind).to_string(),
+                b.node.to_string(),
+                b.link.map_or("ground".into(), |l| l.to_string()),
+                fixed(b.fx_n, 3),
+                fixed(b.fy_n, 3),
+            ]
+        })
+        .collect();
+    s.push_str("\nReactions (force on the node)\n");
+    s.push_str(&render(
+        &["bearing", "kind", "node", "to", "Fx [N]", "Fy [N]"],
+        &rows,
+    ));
+    s.push_str(&format!(
+        "\nTotal weight {:.3} N (Wx {:.3}, Wy {:.3}); applied loads Fx {:.3}, Fy {:.3} N\n",
+        r.total_weight_n, r.weight_n[0], r.weight_n[1], r.applied_load_n[0], r.applied_load_n[1]
+    ));
+    if let Some(m) = &r.max_bending_moment {
+        s.push_str(&format!(
+            "Maximum bending moment {:.3} N·m at node {} (z = {:.4} m)\n",
+            m.moment_nm, m.node, m.z_m
+        ));
+    }
+    s
+}
+
+fn csv_text(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// One row per shaft element end: deflection of its node and the section forces.
+fn static_csv(r: &StaticResult) -> String {
+    let mut s = String::from(
+        "element,end,node,z_m,x_m,y_m,rx_rad,ry_rad,shear_x_n,shear_y_n,moment_x_nm,moment_y_nm,moment_nm\n",
+    );
+    for f in &r.shaft_forces {
+        let n = &r.nodes[f.node];
+        s.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            f.element,
+            f.end,
+            f.node,
+            f.z_m,
+            n.x_m,
+            n.y_m,
+            n.rx_rad,
+            n.ry_rad,
+            f.shear_x_n,
+            f.shear_y_n,
+            f.moment_x_nm,
+            f.moment_y_nm,
+            f.moment_nm
+        ));
+    }
+    s
+}
+
+fn reactions_csv(r: &StaticResult) -> String {
+    let mut s = String::from("tag,kind,node,link,fx_n,fy_n\n");
+    for b in &r.bearing_reactions {
+        s.push_str(&format!(
+            "{},{},{},{},{},{}\n",
+            csv_text(&b.tag),
+            kind_name(b.kind),
+            b.node,
+            b.link.map_or(String::new(), |l| l.to_string()),
+            b.fx_n,
+            b.fy_n
+        ));
+    }
+    s
+}
+
+fn deflection_svg(r: &StaticResult) -> String {
+    let mut chart = Chart::new(
+        "Static deflection",
+        "axial position z [m]",
+        "deflection [µm]",
+    );
+    let x: Vec<(f64, f64)> = r.nodes.iter().map(|n| (n.z_m, n.x_m * 1e6)).collect();
+    let y: Vec<(f64, f64)> = r.nodes.iter().map(|n| (n.z_m, n.y_m * 1e6)).collect();
+    chart.push(Series::new(
+        "x",
+        x,
+        Style::line(palette(0)).with_marker(Marker::Circle),
+    ));
+    chart.push(Series::new(
+        "y",
+        y,
+        Style::line(palette(1)).with_marker(Marker::Square),
+    ));
+    chart.to_svg()
+}
+
+fn moment_svg(r: &StaticResult) -> String {
+    let mut chart = Chart::new(
+        "Bending moment (M = EI curvature, positive for d²w/dz² > 0)",
+        "axial position z [m]",
+        "bending moment [N·m]",
+    );
+    let pts = |f: &dyn Fn(&rotordyn::analysis::static_load::SectionForces) -> f64| {
+        r.shaft_forces
+            .iter()
+            .map(|s| (s.z_m, f(s)))
+            .collect::<Vec<_>>()
+    };
+    chart.push(Series::new(
+        "x–z plane",
+        pts(&|s| s.moment_x_nm),
+        Style::line(palette(0)),
+    ));
+    chart.push(Series::new(
+        "y–z plane",
+        pts(&|s| s.moment_y_nm),
+        Style::line(palette(1)),
+    ));
+    chart.push(Series::new(
+        "resultant",
+        pts(&|s| s.moment_nm),
+        Style::line("#000000").with_stroke(Stroke::Dashed),
+    ));
+    chart.to_svg()
+}

@@ -1,0 +1,149 @@
+//! End-to-end tests of `rotordyn static`: JSON keys, equilibrium, gravity options, output files
+//! and error exits.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn model() -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/friswell_5_9_1.toml")
+        .display()
+        .to_string()
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        .args(args)
+        .output()
+        .expect("cannot start rotordyn")
+}
+
+#[track_caller]
+fn json(args: &[&str]) -> Value {
+    let o = run(args);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "rotordyn {args:?} failed: {stderr}");
+    serde_json::from_slice(&o.stdout).expect("stdout is JSON")
+}
+
+fn sum(v: &Value, key: &str) -> f64 {
+    v["bearing_reactions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b[key].as_f64().unwrap())
+        .sum()
+}
+
+#[test]
+fn json_has_the_documented_keys_and_reactions_carry_the_weight() {
+    let m = model();
+    let v = json(&["static", &m, "--json"]);
+    for key in [
+        "nodes",
+        "bearing_reactions",
+        "shaft_forces",
+        "max_bending_moment",
+        "total_weight_n",
+        "weight_n",
+        "gravity_m_s2",
+        "speed_rad_s",
+    ] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    let n0 = &v["nodes"][0];
+    for key in ["node", "z_m", "x_m", "y_m", "rx_rad", "ry_rad"] {
+        assert!(n0.get(key).is_some(), "missing node key {key}");
+    }
+    let s0 = &v["shaft_forces"][0];
+    for key in [
+        "shear_x_n",
+        "shear_y_n",
+        "moment_x_nm",
+        "moment_y_nm",
+        "moment_nm",
+    ] {
+        assert!(s0.get(key).is_some(), "missing section key {key}");
+    }
+    let w = v["total_weight_n"].as_f64().unwrap();
+    // The Friswell rotor weighs about 107 kg; equilibrium holds to round-off.
+    assert!(w > 1000.0 && w < 1100.0, "{w}");
+    assert!((sum(&v, "fy_n") - w).abs() < 1e-9 * w);
+    assert!(sum(&v, "fx_n").abs() < 1e-9 * w);
+}
+
+#[test]
+fn loads_and_gravity_direction() {
+    let m = model();
+    // Gravity along −x and a 100 N upward load: reactions carry weight minus the load.
+    let v = json(&[
+        "static",
+        &m,
+        "--gravity-x",
+        "-9.81",
+        "--load",
+        "3:100:0",
+        "--json",
+    ]);
+    let w = v["total_weight_n"].as_f64().unwrap();
+    assert!((sum(&v, "fx_n") - (w - 100.0)).abs() < 1e-9 * w);
+    assert!(v["nodes"][3]["y_m"].as_f64().unwrap() == 0.0);
+    assert!(v["nodes"][3]["x_m"].as_f64().unwrap() < 0.0);
+    // --gravity G is G along −y.
+    let v = json(&["static", &m, "--gravity", "9.81", "--json"]);
+    assert_eq!(v["gravity_m_s2"][1].as_f64().unwrap(), -9.81);
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rotordyn-cli-static-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn out_writes_csv_and_plots() {
+    let m = model();
+    let dir = temp_dir("out");
+    let o = run(&["static", &m, "--out", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(table.contains("Maximum bending moment"), "{table}");
+    for f in [
+        "static.csv",
+        "reactions.csv",
+        "deflection.svg",
+        "bending_moment.svg",
+    ] {
+        let p = dir.join(f);
+        let text = std::fs::read_to_string(&p).unwrap_or_else(|_| panic!("{f} missing"));
+        assert!(!text.is_empty(), "{f} empty");
+        if f.ends_with(".svg") {
+            assert!(text.contains("<svg"), "{f} is not SVG");
+        }
+    }
+    let csv = std::fs::read_to_string(dir.join("static.csv")).unwrap();
+    // Header plus two rows (element ends) per shaft element of the 6-element model.
+    assert_eq!(csv.lines().count(), 1 + 2 * 6);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_arguments_fail_cleanly() {
+    let m = model();
+    for args in [
+        vec!["static", &m, "--load", "99:1:2"],
+        vec!["static", &m, "--load", "1:a:2"],
+        vec!["static", &m, "--gravity", "9.81", "--gravity-y", "3"],
+        vec!["static", &m, "--speed", "fast"],
+    ] {
+        let o = run(&args);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?} succeeded");
+        assert!(
+            !stderr.contains("panicked") && !stderr.trim().is_empty(),
+            "{stderr}"
+        );
+    }
+}
