@@ -32,7 +32,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "ross.json"
         subprocess.check_call([f"{args.venv}/bin/python", str(REPO / "bench/ross/bench_ross.py"),
-                               "--out", str(out), "--repeat", str(args.repeat), "--no-unbalance"],
+                               "--out", str(out), "--repeat", str(args.repeat)],
                               cwd=REPO, env=env, stdout=subprocess.DEVNULL)
         ross = json.loads(out.read_text())
 
@@ -52,6 +52,8 @@ def main():
         rows = [("modal at 4000 rpm", "modal_4000rpm", o["modal_4000rpm_s"]),
                 ("Campbell, 50 speeds (with refined critical speeds)", "campbell_50", o["campbell_50_s"]),
                 ("Campbell, 50 speeds (grid only, as ROSS)", "campbell_50", o["campbell_50_no_refine_s"])]
+        if o.get("unbalance_500_s") is not None:
+            rows.append(("unbalance response, 500 speeds", "unbalance_500", o["unbalance_500_s"]))
         for label, case, t in rows:
             r = ross_time(m, case)
             print(f"| {m} | {o['dofs']} | {label} | {r * 1e3:.1f} ms | {t * 1e3:.1f} ms | {r / t:.0f}× |")

@@ -20,8 +20,19 @@ pub enum Forced {
         /// Model file (native or ROSS).
         model: PathBuf,
         /// Unbalance NODE:MAGNITUDE_KGM[:PHASE_DEG] (repeatable; phase from x toward y).
-        #[arg(long = "unbalance", value_name = "NODE:KGM:DEG", required = true)]
+        #[arg(long = "unbalance", value_name = "NODE:KGM:DEG")]
         unbalances: Vec<String>,
+        /// Operating speed range NMIN:NMC (rpm by default) for the API 684 report.
+        #[arg(long, value_name = "NMIN:NMC")]
+        operating: Option<String>,
+        /// Static journal load W in kg: scales the response to the API analysis unbalance
+        /// 2 × 6350 W/N_mc g·mm (needs --operating).
+        #[arg(long, value_name = "KG")]
+        journal_load: Option<f64>,
+        /// Place the API analysis unbalance (2 × U_r from --journal-load) at this node
+        /// instead of giving --unbalance.
+        #[arg(long, value_name = "NODE")]
+        api_unbalance: Option<usize>,
         /// Speeds FROM:TO:COUNT (rpm by default; suffixes rpm, rad/s, hz), e.g. 0:1200rad/s:500.
         #[arg(long)]
         speeds: String,
@@ -66,18 +77,29 @@ impl Forced {
             Forced::Unbalance {
                 model,
                 unbalances,
+                operating,
+                journal_load,
+                api_unbalance,
                 speeds,
                 probes,
                 shape_speed,
                 output,
-            } => run_unbalance(
-                &model,
-                &unbalances,
-                &speeds,
-                &probes,
-                shape_speed.as_deref(),
-                &output,
-            ),
+            } => {
+                let api = ApiArgs {
+                    operating,
+                    journal_load,
+                    api_unbalance,
+                };
+                run_unbalance(
+                    &model,
+                    &unbalances,
+                    &api,
+                    &speeds,
+                    &probes,
+                    shape_speed.as_deref(),
+                    &output,
+                )
+            }
             Forced::Frf {
                 model,
                 speed,
@@ -179,18 +201,68 @@ fn progress(len: u64) -> indicatif::ProgressBar {
     }
 }
 
+/// The API 684 options of `rotordyn unbalance`.
+struct ApiArgs {
+    operating: Option<String>,
+    journal_load: Option<f64>,
+    api_unbalance: Option<usize>,
+}
+
+/// Operating range in rpm and the analysis unbalance (kg·m, if a journal load is given).
+fn api_settings(api: &ApiArgs) -> Result<Option<((f64, f64), Option<f64>)>> {
+    let Some(text) = &api.operating else {
+        if api.journal_load.is_some() || api.api_unbalance.is_some() {
+            bail!("--journal-load and --api-unbalance need --operating NMIN:NMC");
+        }
+        return Ok(None);
+    };
+    let parts: Vec<&str> = text.split(':').collect();
+    let [a, b] = parts.as_slice() else {
+        bail!("--operating '{text}': expected NMIN:NMC, e.g. 9000:11000rpm");
+    };
+    let n_min = units::rad_s_to_rpm(units::parse_speed(a).context("--operating")?);
+    let n_mc = units::rad_s_to_rpm(units::parse_speed(b).context("--operating")?);
+    if !(n_min > 0.0 && n_mc >= n_min) {
+        bail!("--operating '{text}': need 0 < NMIN ≤ NMC");
+    }
+    let analysis = match api.journal_load {
+        Some(w) => Some(
+            rotordyn::analysis::api684::analysis_unbalance_kg_m(w, n_mc)
+                .context("--journal-load")?,
+        ),
+        None => None,
+    };
+    if api.api_unbalance.is_some() && analysis.is_none() {
+        bail!("--api-unbalance needs --journal-load KG");
+    }
+    Ok(Some(((n_min, n_mc), analysis)))
+}
+
 fn run_unbalance(
     path: &Path,
     unbalances: &[String],
+    api: &ApiArgs,
     speeds: &str,
     probes: &[String],
     shape_speed: Option<&str>,
     out: &OutputArgs,
 ) -> Result<()> {
-    let unbalances = unbalances
+    let mut unbalances = unbalances
         .iter()
         .map(|u| parse_unbalance(u))
         .collect::<Result<Vec<_>>>()?;
+    let api_settings = api_settings(api)?;
+    if let (Some(node), Some((_, Some(u)))) = (api.api_unbalance, api_settings) {
+        unbalances.push(Unbalance {
+            node,
+            magnitude_kg_m: u,
+            phase_deg: 0.0,
+        });
+    }
+    if unbalances.is_empty() {
+        bail!("give at least one --unbalance NODE:KGM[:DEG] (or --api-unbalance NODE with --journal-load)");
+    }
+    let applied: f64 = unbalances.iter().map(|u| u.magnitude_kg_m.abs()).sum();
     let mut probes = probes
         .iter()
         .map(|p| parse_probe(p))
@@ -220,10 +292,42 @@ fn run_unbalance(
     let bar = progress(opts.speeds.len() as u64);
     let r = unbalance::unbalance_response_with_progress(&sys, &opts, &|| bar.inc(1))?;
     bar.finish_and_clear();
+    // API 684: scale the response from the applied to the analysis unbalance (linear response;
+    // the applied total is the sum of the magnitudes given).
+    let report = match api_settings {
+        Some((operating, analysis)) => {
+            let probes: Vec<(String, Vec<f64>)> = r
+                .probes
+                .iter()
+                .map(|p| {
+                    (
+                        format!("node {} at {}°", p.node, p.angle_deg),
+                        p.amplitude_m_0pk.clone(),
+                    )
+                })
+                .collect();
+            let target = analysis.unwrap_or(applied);
+            Some(rotordyn::analysis::api684::assess(
+                &r.speeds_rad_s,
+                &probes,
+                operating,
+                applied,
+                target,
+            )?)
+        }
+        None => None,
+    };
     if out.json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
+        let mut v = serde_json::to_value(&r)?;
+        if let (Some(rep), Some(obj)) = (&report, v.as_object_mut()) {
+            obj.insert("api684".into(), serde_json::to_value(rep)?);
+        }
+        println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         print!("{}", forced::unbalance_table(&r));
+        if let Some(rep) = &report {
+            print!("\n{}", rotordyn::analysis::api684::report_table(rep));
+        }
     }
     if let Some(dir) = &out.out {
         out_dir(dir)?;
