@@ -1,7 +1,6 @@
 //! `rotordyn blade`: natural frequencies of a clamped rotating tapered blade against speed.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::blade_alone::{blade_fan, BladeFanResult};
@@ -10,6 +9,7 @@ use rotordyn::output::svg::{palette, Chart, Series, Stroke, Style};
 use rotordyn::output::table;
 use rotordyn::units;
 
+use crate::io::write;
 use crate::OutputArgs;
 
 /// Arguments of `rotordyn blade`.
@@ -115,11 +115,6 @@ pub fn run(a: &BladeArgs) -> Result<()> {
         write(out, "blade_fan.svg", &fan_svg(&fan))?;
     }
     Ok(())
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> Result<()> {
-    let p = dir.join(name);
-    std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))
 }
 
 fn direction_name(d: Direction) -> &'static str {

@@ -1,6 +1,6 @@
 //! `rotordyn static`: deflection, bearing reactions and bending moment under gravity and loads.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::static_load::{
@@ -12,6 +12,7 @@ use rotordyn::output::svg::{palette, Chart, Marker, Series, Stroke, Style};
 use rotordyn::output::table::{fixed, render};
 use rotordyn::units;
 
+use crate::io::write;
 use crate::OutputArgs;
 
 /// Arguments of `rotordyn static`.
@@ -107,11 +108,6 @@ pub fn run(a: &StaticArgs) -> Result<()> {
         write(dir, "bending_moment.svg", &moment_svg(&r))?;
     }
     Ok(())
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> Result<()> {
-    let p = dir.join(name);
-    std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))
 }
 
 fn kind_name(k: BearingKind) -> &'static str {

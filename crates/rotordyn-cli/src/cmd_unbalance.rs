@@ -1,16 +1,19 @@
 //! `rotordyn unbalance` and `rotordyn frf`: steady-state forced response.
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::unbalance::{self, FrfKind, Probe, Unbalance, UnbalanceOptions};
 use rotordyn::assembly::{Dof, RotorSystem};
-use rotordyn::model::Model;
 use rotordyn::output::forced;
 use rotordyn::units;
 
+use crate::io::{out_dir, progress, write};
 use crate::OutputArgs;
+
+fn load(path: &Path) -> Result<RotorSystem> {
+    Ok(crate::io::load(path)?.1)
+}
 
 /// Forced-response subcommands.
 #[derive(clap::Subcommand)]
@@ -113,21 +116,6 @@ impl Forced {
     }
 }
 
-fn load(path: &Path) -> Result<RotorSystem> {
-    let model = Model::from_file(path)?;
-    Ok(RotorSystem::assemble(&model)?)
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> Result<()> {
-    let p = dir.join(name);
-    std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))
-}
-
-fn out_dir(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("{}: cannot create directory", dir.display()))
-}
-
 fn number(text: &str, arg: &str, whole: &str, what: &str) -> Result<f64> {
     match text.trim().parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
@@ -186,19 +174,6 @@ fn parse_node_dof(text: &str, arg: &str) -> Result<(usize, Dof)> {
         bail!("{arg} '{text}': DOF '{d}' is not one of x, y, z, rx, ry, rz");
     };
     Ok((node(n, arg, text)?, dof))
-}
-
-fn progress(len: u64) -> indicatif::ProgressBar {
-    if len >= 50 && std::io::stderr().is_terminal() {
-        let bar = indicatif::ProgressBar::new(len);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} speeds {eta}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    }
 }
 
 /// The API 684 options of `rotordyn unbalance`.

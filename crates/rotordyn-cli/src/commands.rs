@@ -1,37 +1,16 @@
 //! The subcommands: read a model, run an analysis, print or write its results.
 
-use std::io::IsTerminal;
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::{self, CampbellOptions, ModalOptions, UcsOptions};
 use rotordyn::assembly::RotorSystem;
-use rotordyn::model::{examples, Model};
+use rotordyn::model::examples;
 use rotordyn::output::{csv_out, plots, table};
 use rotordyn::units;
 
+use crate::io::{load, out_dir, print_json, progress, write};
 use crate::OutputArgs;
-
-fn load(path: &Path) -> Result<(Model, RotorSystem)> {
-    let model = Model::from_file(path)?;
-    let sys = RotorSystem::assemble(&model)?;
-    Ok((model, sys))
-}
-
-fn out_dir(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("{}: cannot create directory", dir.display()))
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> Result<()> {
-    let p = dir.join(name);
-    std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))
-}
-
-fn print_json(v: &impl serde::Serialize) -> Result<()> {
-    println!("{}", serde_json::to_string_pretty(v)?);
-    Ok(())
-}
 
 /// Built-in example: modal table at 4000 rpm and a Campbell diagram to 6000 rpm.
 pub fn demo(out: &Path) -> Result<()> {
@@ -216,18 +195,4 @@ pub fn ucs(path: &Path, stiffness: &str, modes: usize, out: &OutputArgs) -> Resu
         write(dir, "ucs.svg", &plots::ucs_svg(&u))?;
     }
     Ok(())
-}
-
-/// A progress bar on a terminal, hidden otherwise.
-fn progress(len: u64) -> indicatif::ProgressBar {
-    if std::io::stderr().is_terminal() {
-        let bar = indicatif::ProgressBar::new(len);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} speeds {eta}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    }
 }

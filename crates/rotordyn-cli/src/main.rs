@@ -5,6 +5,7 @@ mod cmd_stability;
 mod cmd_static;
 mod cmd_unbalance;
 mod commands;
+mod io;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

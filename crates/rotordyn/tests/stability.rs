@@ -8,37 +8,12 @@ use num_complex::Complex64;
 use rotordyn::analysis::stability::{
     anticipated_cross_coupling, stability, StabilityOptions, Stage,
 };
-use rotordyn::model::{examples, Bearing, Disk, DofSelection, Material, Model};
+use rotordyn::model::{examples, Model};
 use rotordyn::units::linspace;
 use std::f64::consts::PI;
 
-/// A Jeffcott rotor: a 10 kg disk on a spring–damper, carried by a practically massless stub
-/// (as in closed_forms.rs).
 fn jeffcott(k: f64, c: f64) -> Model {
-    let light = Material {
-        name: "light".into(),
-        e: 2e11,
-        g: 8e10,
-        rho: 1e-3,
-    };
-    Model {
-        name: "Jeffcott".into(),
-        shaft: examples::uniform_shaft(0.1, 0.02, 1, &light),
-        disks: vec![Disk {
-            node: 0,
-            mass: 10.0,
-            id: 0.1,
-            ip: 0.2,
-            tag: "disk".into(),
-        }],
-        point_masses: vec![],
-        bearings: vec![Bearing::isotropic(0, k, c, "spring")],
-        dofs: DofSelection {
-            lateral: true,
-            torsion: false,
-            axial: false,
-        },
-    }
+    examples::jeffcott(10.0, k, c)
 }
 
 /// Closed-form log decrements (forward, backward) of the Jeffcott rotor with cross-coupling q.

@@ -12,7 +12,7 @@ use rotordyn::analysis::unbalance::{
 use rotordyn::analysis::Whirl;
 use rotordyn::assembly::{Dof, RotorSystem};
 use rotordyn::error::Error;
-use rotordyn::model::{examples, Bearing, Coefficient, Disk, DofSelection, Material, Model};
+use rotordyn::model::{examples, Coefficient, Model};
 use rotordyn::units::linspace;
 
 const M: f64 = 10.0;
@@ -20,32 +20,8 @@ const K: f64 = 1e6;
 const ZETA: f64 = 0.05;
 const E: f64 = 1e-4;
 
-/// A 10 kg disk on a practically massless stub, on an isotropic spring–damper.
 fn jeffcott(k: f64, c: f64) -> Model {
-    let light = Material {
-        name: "light".into(),
-        e: 2e11,
-        g: 8e10,
-        rho: 1e-3,
-    };
-    Model {
-        name: "Jeffcott".into(),
-        shaft: examples::uniform_shaft(0.1, 0.02, 1, &light),
-        disks: vec![Disk {
-            node: 0,
-            mass: M,
-            id: 0.1,
-            ip: 0.2,
-            tag: "disk".into(),
-        }],
-        point_masses: vec![],
-        bearings: vec![Bearing::isotropic(0, k, c, "spring")],
-        dofs: DofSelection {
-            lateral: true,
-            torsion: false,
-            axial: false,
-        },
-    }
+    examples::jeffcott(M, k, c)
 }
 
 fn jeffcott_sys() -> RotorSystem {

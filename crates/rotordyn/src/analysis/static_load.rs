@@ -323,14 +323,7 @@ pub fn static_analysis(
 
 /// Solves K q = f restricted to the lateral DOFs (other entries of q are zero).
 fn solve_lateral(sys: &RotorSystem, speed: f64, f: &[f64]) -> Result<Vec<f64>> {
-    let lat: Vec<usize> = sys
-        .dofs
-        .groups()
-        .iter()
-        .enumerate()
-        .filter(|(_, g)| **g == DofGroup::Lateral)
-        .map(|(i, _)| i)
-        .collect();
+    let lat: Vec<usize> = sys.dofs.group_indices(DofGroup::Lateral);
     let nl = lat.len();
     let k = sys.matrices_at(speed).k;
     let singular = || {

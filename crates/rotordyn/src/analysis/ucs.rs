@@ -56,14 +56,7 @@ pub struct UcsResult {
 /// Synchronous critical speeds (rad/s) and whirl of the undamped lateral system.
 pub fn synchronous_critical_speeds(sys: &RotorSystem) -> Result<Vec<(f64, Whirl)>> {
     let mats = sys.matrices_at(0.0);
-    let lat: Vec<usize> = sys
-        .dofs
-        .groups()
-        .iter()
-        .enumerate()
-        .filter(|(_, g)| **g == DofGroup::Lateral)
-        .map(|(i, _)| i)
-        .collect();
+    let lat: Vec<usize> = sys.dofs.group_indices(DofGroup::Lateral);
     let n = lat.len();
     let mut k = Mat::<f64>::zeros(n, n);
     let mut h = Mat::<c64>::zeros(n, n);

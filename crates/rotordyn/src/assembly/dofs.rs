@@ -163,6 +163,16 @@ impl DofMap {
         g
     }
 
+    /// Global indices of the DOFs of one group, in equation order.
+    pub fn group_indices(&self, group: DofGroup) -> Vec<usize> {
+        self.groups()
+            .iter()
+            .enumerate()
+            .filter(|(_, g)| **g == group)
+            .map(|(i, _)| i)
+            .collect()
+    }
+
     /// Global indices of a two-node element's 12 local DOFs (None where dropped).
     pub fn element(&self, left: usize, right: usize) -> [Option<usize>; 12] {
         let mut out = [None; 12];

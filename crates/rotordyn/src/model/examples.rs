@@ -65,5 +65,34 @@ pub fn friswell_5_9_1(elements: usize) -> Model {
     }
 }
 
+/// A Jeffcott rotor: a disk of `mass` (Id = 0.1, Ip = 0.2 kg·m²) on a practically massless
+/// stub (3e-8 kg) on an isotropic spring `k` and damper `c` to ground; lateral DOFs only.
+pub fn jeffcott(mass: f64, k: f64, c: f64) -> Model {
+    let light = Material {
+        name: "light".into(),
+        e: 2e11,
+        g: 8e10,
+        rho: 1e-3,
+    };
+    Model {
+        name: "Jeffcott rotor".into(),
+        shaft: uniform_shaft(0.1, 0.02, 1, &light),
+        disks: vec![Disk {
+            node: 0,
+            mass,
+            id: 0.1,
+            ip: 0.2,
+            tag: "disk".into(),
+        }],
+        point_masses: vec![],
+        bearings: vec![Bearing::isotropic(0, k, c, "spring")],
+        dofs: DofSelection {
+            lateral: true,
+            torsion: false,
+            axial: false,
+        },
+    }
+}
+
 /// Native TOML text of the Friswell rotor, as written by `rotordyn example friswell`.
 pub const FRISWELL_TOML: &str = include_str!("../../../../examples/friswell_5_9_1.toml");

@@ -1,0 +1,47 @@
+//! Helpers shared by the subcommands: loading a model, writing output files, progress bars.
+
+use std::io::IsTerminal;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use rotordyn::assembly::RotorSystem;
+use rotordyn::model::Model;
+
+/// Reads, validates and assembles a model file.
+pub fn load(path: &Path) -> Result<(Model, RotorSystem)> {
+    let model = Model::from_file(path)?;
+    let sys = RotorSystem::assemble(&model)?;
+    Ok((model, sys))
+}
+
+/// Creates an output directory (and its parents).
+pub fn out_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("{}: cannot create directory", dir.display()))
+}
+
+/// Writes one output file into `dir`.
+pub fn write(dir: &Path, name: &str, text: &str) -> Result<()> {
+    let p = dir.join(name);
+    std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))
+}
+
+/// Prints pretty JSON on stdout.
+pub fn print_json(v: &impl serde::Serialize) -> Result<()> {
+    println!("{}", serde_json::to_string_pretty(v)?);
+    Ok(())
+}
+
+/// A progress bar over `len` speeds on a terminal, hidden otherwise or for short runs.
+pub fn progress(len: u64) -> indicatif::ProgressBar {
+    if len >= 20 && std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(len);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} speeds {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
