@@ -36,6 +36,9 @@ pub enum Forced {
         /// instead of giving --unbalance.
         #[arg(long, value_name = "NODE")]
         api_unbalance: Option<usize>,
+        /// Close clearance NODE:DIAMETRAL_CLEARANCE_M for the API 684 check (repeatable).
+        #[arg(long = "clearance", value_name = "NODE:M")]
+        clearances: Vec<String>,
         /// Speeds FROM:TO:COUNT (rpm by default; suffixes rpm, rad/s, hz), e.g. 0:1200rad/s:500.
         #[arg(long)]
         speeds: String,
@@ -83,6 +86,7 @@ impl Forced {
                 operating,
                 journal_load,
                 api_unbalance,
+                clearances,
                 speeds,
                 probes,
                 shape_speed,
@@ -92,6 +96,7 @@ impl Forced {
                     operating,
                     journal_load,
                     api_unbalance,
+                    clearances,
                 };
                 run_unbalance(
                     &model,
@@ -181,6 +186,7 @@ struct ApiArgs {
     operating: Option<String>,
     journal_load: Option<f64>,
     api_unbalance: Option<usize>,
+    clearances: Vec<String>,
 }
 
 /// Operating range in rpm and the analysis unbalance (kg·m, if a journal load is given).
@@ -227,6 +233,9 @@ fn run_unbalance(
         .map(|u| parse_unbalance(u))
         .collect::<Result<Vec<_>>>()?;
     let api_settings = api_settings(api)?;
+    if api_settings.is_none() && !api.clearances.is_empty() {
+        bail!("--clearance needs --operating NMIN:NMC");
+    }
     if let (Some(node), Some((_, Some(u)))) = (api.api_unbalance, api_settings) {
         unbalances.push(Unbalance {
             node,
@@ -282,13 +291,26 @@ fn run_unbalance(
                 })
                 .collect();
             let target = analysis.unwrap_or(applied);
-            Some(rotordyn::analysis::api684::assess(
+            let mut rep = rotordyn::analysis::api684::assess(
                 &r.speeds_rad_s,
                 &probes,
                 operating,
                 applied,
                 target,
-            )?)
+            )?;
+            for c in &api.clearances {
+                let (n, gap) = c.split_once(':').ok_or_else(|| {
+                    anyhow::anyhow!("--clearance '{c}': expected NODE:DIAMETRAL_CLEARANCE_M")
+                })?;
+                let node = node(n, "--clearance", c)?;
+                let gap = number(gap, "--clearance", c, "diametral clearance in m")?;
+                let orbits = r.nodes.iter().find(|o| o.node == node).ok_or_else(|| {
+                    anyhow::anyhow!("--clearance '{c}': node {node} has no lateral response")
+                })?;
+                let major: Vec<f64> = orbits.orbits.iter().map(|o| o.major_m_0pk).collect();
+                rep.add_close_clearance(&r.speeds_rad_s, &format!("node {node}"), &major, gap)?;
+            }
+            Some(rep)
         }
         None => None,
     };

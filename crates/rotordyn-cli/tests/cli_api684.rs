@@ -43,6 +43,12 @@ fn api684_report_with_analysis_unbalance() {
     );
     assert!(api["peaks"].as_array().is_some_and(|p| !p.is_empty()));
     assert!(v["probes"][0]["amplitude_m_pkpk"].is_array());
+    // A 1 m clearance passes; 1 µm cannot: 75 % of the diametral clearance is the limit.
+    let c = api["clearances"].as_array().unwrap();
+    assert_eq!(c.len(), 2);
+    assert_eq!(c[0]["pass"], true);
+    assert_eq!(c[1]["pass"], false);
+    assert!((c[0]["allowed_um_pkpk"].as_f64().unwrap() - 0.75e6).abs() < 1e-6);
 }
 
 #[test]
@@ -63,6 +69,15 @@ fn api684_options_are_checked() {
         vec!["--unbalance", "2:1e-4", "--journal-load", "60"],
         vec!["--unbalance", "2:1e-4", "--operating", "3000:1000"],
         vec!["--operating", "1000:3000", "--api-unbalance", "2"],
+        vec![
+            "--unbalance",
+            "2:1e-4",
+            "--operating",
+            "1000:3000",
+            "--clearance",
+            "4",
+        ],
+        vec!["--unbalance", "2:1e-4", "--clearance", "4:1e-3"],
         vec![],
     ] {
         let out = run(&bad);
