@@ -26,6 +26,7 @@ fn api684_report_with_analysis_unbalance() {
             "4",
             "--json",
         ])
+        .args(["--clearance", "4:1.0", "--clearance", "2:1e-6"])
         .output()
         .unwrap();
     assert!(
