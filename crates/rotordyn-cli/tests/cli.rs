@@ -2,14 +2,12 @@
 //! detection and error exits.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use serde_json::Value;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
+use common::{repo, run};
 
 fn native() -> String {
     repo()
@@ -24,13 +22,6 @@ fn ross(name: &str) -> String {
         .join(name)
         .display()
         .to_string()
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .output()
-        .expect("cannot start rotordyn")
 }
 
 /// Runs and requires success; returns stdout.

@@ -1,16 +1,12 @@
 //! End-to-end tests of `rotordyn blade`: JSON against the rotating-cantilever oracle, output
 //! files and error exits.
 
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .output()
-        .expect("cannot start rotordyn")
-}
+mod common;
+use common::run;
 
 /// A uniform Euler–Bernoulli blade, 1 m × 0.05 m (unless --width is given) × 0.01 m.
 fn blade(extra: &[&str]) -> Output {

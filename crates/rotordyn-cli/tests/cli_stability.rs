@@ -1,23 +1,11 @@
 //! End-to-end tests of `rotordyn stability`: JSON, output files, q_A from stages, bad input.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
 
 use serde_json::Value;
 
-fn model() -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples/friswell_5_9_1.toml")
-        .display()
-        .to_string()
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .output()
-        .expect("cannot start rotordyn")
-}
+mod common;
+use common::{model, run};
 
 #[test]
 fn json_and_files() {

@@ -1,24 +1,12 @@
 //! End-to-end tests of `rotordyn unbalance` and `rotordyn frf`: JSON shape, units, phase
 //! convention, output files and error exits.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
 
 use serde_json::Value;
 
-fn model() -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples/friswell_5_9_1.toml")
-        .display()
-        .to_string()
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .output()
-        .expect("cannot start rotordyn")
-}
+mod common;
+use common::{model, run};
 
 #[track_caller]
 fn ok(args: &[&str]) -> String {
