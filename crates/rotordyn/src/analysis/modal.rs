@@ -234,7 +234,7 @@ pub fn modal_with(
 ) -> Result<ModalResult> {
     let mats = sys.matrices_at(speed);
     let n = sys.n();
-    let eig = solver.solve(speed)?;
+    let eig = solver.solve_with(&mats, speed)?;
     let scale = frequency_scale(&mats.m, &mats.k);
     let rigid_tol = 1e-6 * scale;
     let groups = sys.dofs.groups();

@@ -4,7 +4,7 @@
 
 use faer::{c64, Mat};
 
-use crate::assembly::RotorSystem;
+use crate::assembly::{RotorSystem, SystemMatrices};
 use crate::error::Result;
 use crate::linalg::eig::{dense_quadratic_eigen, submatrix, uncoupled_blocks, QuadraticEigen};
 use crate::linalg::reduced::{default_basis_size, lowest_quadratic_eigen_detailed, ReducedBasis};
@@ -90,7 +90,11 @@ impl<'a> EigenSolver<'a> {
 
     /// Eigenpairs at `speed`, displacement parts embedded in the full DOF vector.
     pub fn solve(&self, speed: f64) -> Result<QuadraticEigen> {
-        let mats = self.sys.matrices_at(speed);
+        self.solve_with(&self.sys.matrices_at(speed), speed)
+    }
+
+    /// [`EigenSolver::solve`] with the system matrices at `speed` already evaluated.
+    pub fn solve_with(&self, mats: &SystemMatrices, speed: f64) -> Result<QuadraticEigen> {
         let n = self.sys.n();
         let mut values = Vec::new();
         let mut cols: Vec<(usize, Vec<c64>)> = Vec::new();
