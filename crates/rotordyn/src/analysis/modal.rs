@@ -212,9 +212,19 @@ pub fn make_mode(
 
 /// A frequency scale of the system: √(max K_ii / M_ii).
 pub fn frequency_scale(m: &Mat<f64>, k: &Mat<f64>) -> f64 {
-    (0..m.nrows())
-        .filter(|&i| m[(i, i)] > 0.0)
-        .map(|i| (k[(i, i)].abs() / m[(i, i)]).sqrt())
+    let n = m.nrows();
+    let md: Vec<f64> = (0..n).map(|i| m[(i, i)]).collect();
+    let kd: Vec<f64> = (0..n).map(|i| k[(i, i)]).collect();
+    diagonal_frequency_scale(&md, &kd)
+}
+
+/// √(max K_ii / M_ii) from the diagonals, at least 1.
+pub fn diagonal_frequency_scale(mdiag: &[f64], kdiag: &[f64]) -> f64 {
+    mdiag
+        .iter()
+        .zip(kdiag)
+        .filter(|(m, _)| **m > 0.0)
+        .map(|(m, k)| (k.abs() / m).sqrt())
         .fold(0.0, f64::max)
         .max(1.0)
 }
@@ -232,13 +242,12 @@ pub fn modal_with(
     speed: f64,
     opts: &ModalOptions,
 ) -> Result<ModalResult> {
-    let mats = sys.matrices_at(speed);
+    let (mdiag, kdiag) = sys.diagonals_at(speed);
     let n = sys.n();
-    let eig = solver.solve_with(&mats, speed)?;
-    let scale = frequency_scale(&mats.m, &mats.k);
+    let eig = solver.solve(speed)?;
+    let scale = diagonal_frequency_scale(&mdiag, &kdiag);
     let rigid_tol = 1e-6 * scale;
     let groups = sys.dofs.groups();
-    let mdiag: Vec<f64> = (0..n).map(|i| mats.m[(i, i)]).collect();
     let mut rigid = Vec::new();
     let mut osc = Vec::new();
     for (j, &lam) in eig.values.iter().enumerate() {

@@ -90,11 +90,6 @@ impl<'a> EigenSolver<'a> {
 
     /// Eigenpairs at `speed`, displacement parts embedded in the full DOF vector.
     pub fn solve(&self, speed: f64) -> Result<QuadraticEigen> {
-        self.solve_with(&self.sys.matrices_at(speed), speed)
-    }
-
-    /// [`EigenSolver::solve`] with the system matrices at `speed` already evaluated.
-    pub fn solve_with(&self, mats: &SystemMatrices, speed: f64) -> Result<QuadraticEigen> {
         let n = self.sys.n();
         let mut values = Vec::new();
         let mut cols: Vec<(usize, Vec<c64>)> = Vec::new();
@@ -103,10 +98,9 @@ impl<'a> EigenSolver<'a> {
             let e = match &b.method {
                 Method::Fixed(e) => e,
                 method => {
-                    let m = submatrix(&mats.m, &b.idx);
-                    let k = submatrix(&mats.k, &b.idx);
+                    let SystemMatrices { m, c, g, k } = self.sys.block_matrices_at(speed, &b.idx);
                     let d = Mat::from_fn(b.idx.len(), b.idx.len(), |i, j| {
-                        mats.c[(b.idx[i], b.idx[j])] + speed * mats.g[(b.idx[i], b.idx[j])]
+                        c[(i, j)] + speed * g[(i, j)]
                     });
                     solved = match method {
                         Method::Reduced(basis) => {

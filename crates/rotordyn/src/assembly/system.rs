@@ -144,6 +144,55 @@ impl RotorSystem {
         }
     }
 
+    /// M, C, G, K at `speed` restricted to the DOFs `idx` (rows and columns in that order),
+    /// without forming the global matrices.
+    pub fn block_matrices_at(&self, speed: f64, idx: &[usize]) -> SystemMatrices {
+        let sub = |a: &Mat<f64>| Mat::from_fn(idx.len(), idx.len(), |i, j| a[(idx[i], idx[j])]);
+        let (mut m, mut c, mut k) = (sub(&self.m0), sub(&self.c0), sub(&self.k0));
+        let mut local = vec![usize::MAX; self.n()];
+        for (l, &g) in idx.iter().enumerate() {
+            local[g] = l;
+        }
+        const OUT: usize = usize::MAX;
+        for s in &self.bearings {
+            let bc = BearingCoefficients::of(&s.bearing, speed);
+            for (a, target) in [(&bc.k, &mut k), (&bc.c, &mut c), (&bc.m, &mut m)] {
+                stamp(a, s.node, s.link, &mut |i, j, v| {
+                    if local[i] != OUT && local[j] != OUT {
+                        target[(local[i], local[j])] += v;
+                    }
+                });
+            }
+        }
+        SystemMatrices {
+            m,
+            c,
+            g: sub(&self.g),
+            k,
+        }
+    }
+
+    /// Diagonals of M and K at `speed`.
+    pub fn diagonals_at(&self, speed: f64) -> (Vec<f64>, Vec<f64>) {
+        let n = self.n();
+        let mut md: Vec<f64> = (0..n).map(|i| self.m0[(i, i)]).collect();
+        let mut kd: Vec<f64> = (0..n).map(|i| self.k0[(i, i)]).collect();
+        for s in &self.bearings {
+            let bc = BearingCoefficients::of(&s.bearing, speed);
+            stamp(&bc.k, s.node, s.link, &mut |i, j, v| {
+                if i == j {
+                    kd[i] += v
+                }
+            });
+            stamp(&bc.m, s.node, s.link, &mut |i, j, v| {
+                if i == j {
+                    md[i] += v
+                }
+            });
+        }
+        (md, kd)
+    }
+
     /// Global M, C, G, K at rotor speed `speed` (rad/s).
     pub fn matrices_at(&self, speed: f64) -> SystemMatrices {
         let mut m = self.m0.clone();
