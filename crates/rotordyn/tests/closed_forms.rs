@@ -50,30 +50,19 @@ fn timoshenko_ss(n: usize, l: f64, d: f64, mat: &Material, kappa: f64) -> f64 {
     w2.sqrt()
 }
 
+/// The pinned steel beam without gyroscopics, lateral DOFs only. The pins are 1e7 times the
+/// beam's own stiffness 48EI/L³ (stiffer pins only add round-off to the lowest eigenvalues).
 fn pinned_beam(l: f64, d: f64, elements: usize) -> Model {
-    let steel = examples::steel();
-    let pin = 1e7 * 48.0 * steel.e * PI * d.powi(4) / 64.0 / l.powi(3);
-    let mut shaft = examples::uniform_shaft(l, d, elements, &steel);
-    for e in &mut shaft {
+    let mut m = examples::pinned_beam(l, d, elements);
+    for e in &mut m.shaft {
         e.gyroscopic = false;
     }
-    Model {
-        name: "pinned beam".into(),
-        shaft,
-        disks: vec![],
-        point_masses: vec![],
-        // Rigid pins: 1e7 times the beam's own stiffness 48EI/L³ (stiffer pins only add
-        // round-off to the lowest eigenvalues).
-        bearings: vec![
-            Bearing::isotropic(0, pin, 0.0, "a"),
-            Bearing::isotropic(elements, pin, 0.0, "b"),
-        ],
-        dofs: DofSelection {
-            lateral: true,
-            torsion: false,
-            axial: false,
-        },
-    }
+    m.dofs = DofSelection {
+        lateral: true,
+        torsion: false,
+        axial: false,
+    };
+    m
 }
 
 fn pinned_frequencies(l: f64, d: f64, elements: usize, shear: bool) -> Vec<f64> {

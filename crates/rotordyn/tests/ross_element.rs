@@ -6,12 +6,8 @@ use rotordyn::elements::shaft::{shaft_matrices, shear_parameter};
 use rotordyn::model::{Material, ShaftElement};
 use serde_json::Value;
 
-fn load(name: &str) -> Value {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../tests/data/ross")
-        .join(name);
-    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
-}
+mod common;
+use common::ross_json as load;
 
 fn element(d: &Value) -> ShaftElement {
     let f = |k: &str| d[k].as_f64().unwrap();

@@ -6,23 +6,12 @@ use rotordyn::assembly::RotorSystem;
 use rotordyn::model::{BearingKind, Coefficient, Model};
 use serde_json::Value;
 
-fn data(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../tests/data/ross")
-        .join(name)
-}
+mod common;
+use common::{floats, ross_data as data};
 
 fn reference(name: &str) -> Value {
     let text = std::fs::read_to_string(data(&format!("{name}_modal.json"))).unwrap();
     serde_json::from_str(&text).unwrap()
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
 }
 
 /// Replaces every bearing's tables by the constants ROSS evaluated at this speed, so that the

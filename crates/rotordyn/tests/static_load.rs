@@ -7,9 +7,7 @@ use rotordyn::analysis::static_load::{
 };
 use rotordyn::assembly::RotorSystem;
 use rotordyn::elements::shaft::shear_coefficient;
-use rotordyn::model::{
-    examples, Bearing, BearingKind, Coefficient, DofSelection, Model, PointMass,
-};
+use rotordyn::model::{examples, Bearing, BearingKind, Coefficient, Model, PointMass};
 
 fn run(model: &Model, opts: &StaticOptions) -> StaticResult {
     let sys = RotorSystem::assemble(model).unwrap();
@@ -135,27 +133,15 @@ const L: f64 = 1.2;
 const D: f64 = 0.04;
 const N: usize = 8;
 
+/// The pinned beam of `examples::pinned_beam`: pins 1e7 times the beam's own stiffness
+/// 48EI/L³, whose compliance is removed below by measuring deflection relative to the chord
+/// through the pins.
 fn pinned_beam(shear: bool) -> Model {
-    let steel = examples::steel();
-    let ei = steel.e * PI * D.powi(4) / 64.0;
-    // Rigid pins: 1e7 times the beam's own stiffness 48EI/L³; their compliance is removed
-    // below by measuring deflection relative to the chord through the pins.
-    let pin = 1e7 * 48.0 * ei / L.powi(3);
-    let mut shaft = examples::uniform_shaft(L, D, N, &steel);
-    for e in &mut shaft {
+    let mut m = examples::pinned_beam(L, D, N);
+    for e in &mut m.shaft {
         e.shear = shear;
     }
-    Model {
-        name: "pinned beam".into(),
-        shaft,
-        disks: vec![],
-        point_masses: vec![],
-        bearings: vec![
-            Bearing::isotropic(0, pin, 0.0, "a"),
-            Bearing::isotropic(N, pin, 0.0, "b"),
-        ],
-        dofs: DofSelection::default(),
-    }
+    m
 }
 
 /// Midspan deflection relative to the chord through the pins, in y and x.

@@ -8,19 +8,8 @@ use rotordyn::assembly::{Dof, RotorSystem};
 use rotordyn::model::{Coefficient, Model};
 use serde_json::Value;
 
-fn data(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../tests/data/ross")
-        .join(name)
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
+mod common;
+use common::{floats, ross_data as data};
 
 /// Our response and ROSS's at each reference node: (speed index, node, ours, ROSS) for x and y.
 fn compare(model: &Model, reference: &Value) -> Vec<(usize, usize, c64, c64)> {

@@ -65,6 +65,25 @@ pub fn friswell_5_9_1(elements: usize) -> Model {
     }
 }
 
+/// A uniform solid steel shaft of `elements` elements on two practically rigid pins at its
+/// ends (isotropic springs 1e7 times the shaft's own stiffness 48EI/L³), for beam-theory checks.
+pub fn pinned_beam(length: f64, diameter: f64, elements: usize) -> Model {
+    let steel = steel();
+    let ei = steel.e * std::f64::consts::PI * diameter.powi(4) / 64.0;
+    let pin = 1e7 * 48.0 * ei / length.powi(3);
+    Model {
+        name: "pinned beam".into(),
+        shaft: uniform_shaft(length, diameter, elements, &steel),
+        disks: vec![],
+        point_masses: vec![],
+        bearings: vec![
+            Bearing::isotropic(0, pin, 0.0, "a"),
+            Bearing::isotropic(elements, pin, 0.0, "b"),
+        ],
+        dofs: DofSelection::default(),
+    }
+}
+
 /// A Jeffcott rotor: a disk of `mass` (Id = 0.1, Ip = 0.2 kg·m²) on a practically massless
 /// stub (3e-8 kg) on an isotropic spring `k` and damper `c` to ground; lateral DOFs only.
 pub fn jeffcott(mass: f64, k: f64, c: f64) -> Model {
