@@ -39,6 +39,18 @@ pub enum Error {
     /// A numerical method failed.
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// A time integration blew up or produced NaN.
+    #[error("simulation diverged at t = {time:.6e} s: {dof} = {value:e} ({reason})")]
+    Diverged {
+        /// Time of the failure, s.
+        time: f64,
+        /// The coordinate that blew up, e.g. `node 3 x`.
+        dof: String,
+        /// Its value (NaN, infinite, or beyond the limit).
+        value: f64,
+        /// Why the run stopped.
+        reason: String,
+    },
 }
 
 /// Result alias for the library.

@@ -18,6 +18,7 @@ pub mod analysis;
 pub mod assembly;
 pub mod elements;
 pub mod error;
+pub mod integrate;
 pub mod linalg;
 pub mod model;
 pub mod output;

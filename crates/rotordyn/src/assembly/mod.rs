@@ -1,5 +1,6 @@
 //! Assembly: degree-of-freedom map and global matrices of a model.
 
+pub mod bladed;
 mod dofs;
 mod system;
 

@@ -6,6 +6,7 @@
 pub mod bearing;
 pub mod blade;
 pub mod disk;
+pub mod nonlinear;
 pub mod quadrature;
 pub mod section;
 pub mod shaft;

@@ -1,0 +1,322 @@
+//! A rotor with blade stages: rotor coordinates in the inertial frame, blade coordinates in
+//! the rotating (blade) frame, linearised about steady rotation.
+//!
+//! Coordinates z = [rotor (n_r); stage 0 blade 0; stage 0 blade 1; …; stage 1 blade 0; …],
+//! each blade with its clamped DOFs [w1, θ1, …]. Blade i of a stage sits at the hub angle
+//! ϑ_i, so at rotor angle η(t) it points along θ_i = η + ϑ_i. The equations (derived in
+//! docs/theory/brsb-lumped-model.md, linear in all perturbations) are
+//! M(t) z̈ + C(t) ż + K(t) z = f(t), time-periodic unless transformed (Coleman).
+//! The rotor part (lumped or finite-element) comes in as constant matrices; the blades
+//! couple to the hub's lateral (x, y) and torsional (φ) coordinates.
+
+use faer::Mat;
+
+use crate::elements::blade::{BladeMatrices, Direction};
+
+/// One blade clamped at its root: matrices over its free DOFs [w1, θ1, …, w_N, θ_N].
+#[derive(Debug, Clone)]
+pub struct ClampedBlade {
+    /// Consistent mass M_b.
+    pub m: Mat<f64>,
+    /// Bending and shear stiffness K_b.
+    pub k: Mat<f64>,
+    /// Centrifugal stiffening per unit Ω².
+    pub kg: Mat<f64>,
+    /// Spin softening per unit Ω² (enters as −Ω²M_s).
+    pub ms: Mat<f64>,
+    /// Structural damping matrix of the blade (rotating frame), N·s/m.
+    pub c: Mat<f64>,
+    /// P(N) = ∫ρA N_w dx over the free DOFs, kg.
+    pub p_n: Vec<f64>,
+    /// P(rN) = ∫ρA (R_d + x) N_w dx over the free DOFs, kg·m.
+    pub p_rn: Vec<f64>,
+    /// Blade mass m_b, kg.
+    pub mass: f64,
+    /// S1 = ∫ρA r dx, kg·m.
+    pub s1: f64,
+    /// S2 = ∫ρA r² dx, kg·m².
+    pub s2: f64,
+    /// Radial position of each free node from the root, m.
+    pub x: Vec<f64>,
+}
+
+impl ClampedBlade {
+    /// Clamps `b` at its root, with stiffness-proportional and mass-proportional damping
+    /// C = alpha M + beta K (rotating frame).
+    pub fn from_matrices(b: &BladeMatrices, alpha: f64, beta: f64) -> ClampedBlade {
+        let m = BladeMatrices::clamp(&b.m);
+        let k = BladeMatrices::clamp(&b.k);
+        let n = m.nrows();
+        let c = Mat::from_fn(n, n, |i, j| alpha * m[(i, j)] + beta * k[(i, j)]);
+        ClampedBlade {
+            kg: BladeMatrices::clamp(&b.kg),
+            ms: BladeMatrices::clamp(&b.ms),
+            c,
+            p_n: b.p_n[2..].to_vec(),
+            p_rn: b.p_rn[2..].to_vec(),
+            mass: b.mass,
+            s1: b.s1,
+            s2: b.s2,
+            x: b.x[1..].to_vec(),
+            m,
+            k,
+        }
+    }
+
+    /// Number of free DOFs.
+    pub fn n(&self) -> usize {
+        self.m.nrows()
+    }
+}
+
+/// A row of blades on one hub (disk) of the rotor.
+#[derive(Debug, Clone)]
+pub struct BladeStage {
+    /// Name for messages and output, e.g. `stage 1 (node 3)`.
+    pub label: String,
+    /// Rotor coordinate of the hub's lateral displacement x.
+    pub x: usize,
+    /// Rotor coordinate of the hub's lateral displacement y.
+    pub y: usize,
+    /// Rotor coordinate of the hub's torsion φ.
+    pub phi: usize,
+    /// Hub angle ϑ_i of each blade, rad.
+    pub angles: Vec<f64>,
+    /// Each blade (identical, or mistuned), same DOF count.
+    pub blades: Vec<ClampedBlade>,
+    /// Bending direction (only in-plane bending couples to x, y, φ).
+    pub direction: Direction,
+}
+
+/// A point mass at radius `me / m` on a hub: the disk eccentricity e of the lumped model.
+#[derive(Debug, Clone, Copy)]
+pub struct Eccentricity {
+    /// Rotor coordinates (x, y, φ) of the hub.
+    pub x: usize,
+    /// See `x`.
+    pub y: usize,
+    /// See `x`.
+    pub phi: usize,
+    /// Mass times eccentricity m·e, kg·m.
+    pub me: f64,
+    /// m·e², kg·m² (already in the rotor's polar inertia if the builder put it there).
+    pub me2: f64,
+    /// Angle of the mass from the rotor's reference, rad.
+    pub phase: f64,
+}
+
+/// The coupled rotor–blade system (see the module doc for coordinates and equations).
+#[derive(Debug, Clone)]
+pub struct BladedSystem {
+    /// Rotor mass matrix (inertial frame), n_r × n_r.
+    pub m: Mat<f64>,
+    /// Rotor damping matrix.
+    pub c: Mat<f64>,
+    /// Rotor gyroscopic matrix per unit speed (C_total = C + Ω G).
+    pub g: Mat<f64>,
+    /// Rotor stiffness matrix.
+    pub k: Mat<f64>,
+    /// Constant force on the rotor coordinates (gravity on rotor masses, static loads), N.
+    pub rotor_force: Vec<f64>,
+    /// Rotor coordinates that are torsion angles (they see −J Ω̇ on run-up).
+    pub torsion: Vec<usize>,
+    /// Name of each rotor coordinate, e.g. `x1` or `node 3 x`.
+    pub rotor_names: Vec<String>,
+    /// The blade stages.
+    pub stages: Vec<BladeStage>,
+    /// Eccentric masses on hubs (time-periodic inertia coupling with torsion).
+    pub eccentricities: Vec<Eccentricity>,
+    /// Gravity acceleration along −y, m/s² (0 for none).
+    pub gravity: f64,
+}
+
+/// Time-periodic matrices M(t), C(t), K(t) of a [`BladedSystem`] at one instant.
+#[derive(Debug, Clone)]
+pub struct PeriodicMatrices {
+    /// Mass.
+    pub m: Mat<f64>,
+    /// Damping, gyroscopic and Coriolis.
+    pub c: Mat<f64>,
+    /// Stiffness, including spin softening, centrifugal stiffening and Ω̇ terms.
+    pub k: Mat<f64>,
+}
+
+impl BladedSystem {
+    /// Number of rotor coordinates.
+    pub fn n_rotor(&self) -> usize {
+        self.m.nrows()
+    }
+
+    /// Total number of coordinates.
+    pub fn n(&self) -> usize {
+        self.n_rotor()
+            + self
+                .stages
+                .iter()
+                .map(|s| s.blades.iter().map(|b| b.n()).sum::<usize>())
+                .sum::<usize>()
+    }
+
+    /// Index of the first coordinate of blade `blade` of stage `stage`.
+    pub fn blade_offset(&self, stage: usize, blade: usize) -> usize {
+        let mut off = self.n_rotor();
+        for (s, st) in self.stages.iter().enumerate() {
+            for (b, bl) in st.blades.iter().enumerate() {
+                if s == stage && b == blade {
+                    return off;
+                }
+                off += bl.n();
+            }
+        }
+        off
+    }
+
+    /// Name of coordinate `i`.
+    pub fn dof_name(&self, i: usize) -> String {
+        if i < self.n_rotor() {
+            return self.rotor_names[i].clone();
+        }
+        for (s, st) in self.stages.iter().enumerate() {
+            for b in 0..st.blades.len() {
+                let off = self.blade_offset(s, b);
+                let nb = st.blades[b].n();
+                if i >= off && i < off + nb {
+                    let local = i - off;
+                    let what = if local % 2 == 0 { "w" } else { "theta" };
+                    return format!("{} blade {} {}{}", st.label, b + 1, what, local / 2 + 1);
+                }
+            }
+        }
+        format!("coordinate {i}")
+    }
+
+    /// M(t), C(t), K(t) at rotor angle `angle` (rad), speed `speed` (rad/s) and angular
+    /// acceleration `accel` (rad/s²).
+    pub fn periodic_matrices(&self, angle: f64, speed: f64, accel: f64) -> PeriodicMatrices {
+        let n = self.n();
+        let nr = self.n_rotor();
+        let mut m = Mat::<f64>::zeros(n, n);
+        let mut c = Mat::<f64>::zeros(n, n);
+        let mut k = Mat::<f64>::zeros(n, n);
+        for i in 0..nr {
+            for j in 0..nr {
+                m[(i, j)] = self.m[(i, j)];
+                c[(i, j)] = self.c[(i, j)] + speed * self.g[(i, j)];
+                k[(i, j)] = self.k[(i, j)];
+            }
+        }
+        let (w, w2, al, g) = (speed, speed * speed, accel, self.gravity);
+        // A mass (moment s1 = m r) rigidly on the hub at angle th: the S1 terms.
+        let rigid = |m: &mut Mat<f64>,
+                     c: &mut Mat<f64>,
+                     k: &mut Mat<f64>,
+                     (x, y, p): (usize, usize, usize),
+                     s1: f64,
+                     s2: f64,
+                     th: f64| {
+            let (s, co) = th.sin_cos();
+            m[(p, p)] += s2;
+            m[(x, p)] -= s1 * s;
+            m[(p, x)] -= s1 * s;
+            m[(y, p)] += s1 * co;
+            m[(p, y)] += s1 * co;
+            c[(x, p)] -= 2.0 * w * s1 * co;
+            c[(y, p)] -= 2.0 * w * s1 * s;
+            k[(x, p)] -= s1 * (al * co - w2 * s);
+            k[(y, p)] -= s1 * (w2 * co + al * s);
+            k[(p, p)] -= g * s1 * s;
+        };
+        for e in &self.eccentricities {
+            rigid(
+                &mut m,
+                &mut c,
+                &mut k,
+                (e.x, e.y, e.phi),
+                e.me,
+                e.me2,
+                angle + e.phase,
+            );
+        }
+        for (si, st) in self.stages.iter().enumerate() {
+            for (bi, bl) in st.blades.iter().enumerate() {
+                let off = self.blade_offset(si, bi);
+                let nb = bl.n();
+                let th = angle + st.angles[bi];
+                let (s, co) = th.sin_cos();
+                let (x, y, p) = (st.x, st.y, st.phi);
+                // Blade mass translates with the hub.
+                m[(x, x)] += bl.mass;
+                m[(y, y)] += bl.mass;
+                rigid(&mut m, &mut c, &mut k, (x, y, p), bl.s1, bl.s2, th);
+                for a in 0..nb {
+                    for b in 0..nb {
+                        m[(off + a, off + b)] = bl.m[(a, b)];
+                        c[(off + a, off + b)] = bl.c[(a, b)];
+                        k[(off + a, off + b)] =
+                            bl.k[(a, b)] + w2 * (bl.kg[(a, b)] - bl.ms[(a, b)]);
+                    }
+                }
+                if st.direction != Direction::InPlane {
+                    continue;
+                }
+                for a in 0..nb {
+                    let (pn, prn) = (bl.p_n[a], bl.p_rn[a]);
+                    let q = off + a;
+                    m[(x, q)] -= s * pn;
+                    m[(q, x)] -= s * pn;
+                    m[(y, q)] += co * pn;
+                    m[(q, y)] += co * pn;
+                    m[(p, q)] += prn;
+                    m[(q, p)] += prn;
+                    c[(x, q)] -= 2.0 * w * co * pn;
+                    c[(y, q)] -= 2.0 * w * s * pn;
+                    k[(x, q)] -= (al * co - w2 * s) * pn;
+                    k[(y, q)] -= (al * s + w2 * co) * pn;
+                    k[(q, p)] -= g * s * pn;
+                    k[(p, q)] -= g * s * pn;
+                }
+            }
+        }
+        PeriodicMatrices { m, c, k }
+    }
+
+    /// Right-hand side f(t) at rotor angle `angle`, speed `speed`, acceleration `accel`:
+    /// rotor force, gravity and centrifugal loads of blades and eccentric masses, and the
+    /// inertia loads of an angular acceleration.
+    pub fn forcing(&self, angle: f64, speed: f64, accel: f64) -> Vec<f64> {
+        let n = self.n();
+        let mut f = vec![0.0; n];
+        f[..self.n_rotor()].copy_from_slice(&self.rotor_force);
+        let (w2, al, g) = (speed * speed, accel, self.gravity);
+        for &t in &self.torsion {
+            for i in 0..self.n_rotor() {
+                f[i] -= self.m[(i, t)] * al;
+            }
+        }
+        let rigid = |f: &mut [f64], (x, y, p): (usize, usize, usize), s1: f64, s2: f64, th: f64| {
+            let (s, co) = th.sin_cos();
+            f[x] += s1 * (al * s + w2 * co);
+            f[y] += s1 * (w2 * s - al * co);
+            f[p] -= s2 * al + g * s1 * co;
+        };
+        for e in &self.eccentricities {
+            rigid(&mut f, (e.x, e.y, e.phi), e.me, e.me2, angle + e.phase);
+        }
+        for (si, st) in self.stages.iter().enumerate() {
+            for (bi, bl) in st.blades.iter().enumerate() {
+                let off = self.blade_offset(si, bi);
+                let th = angle + st.angles[bi];
+                f[st.y] -= g * bl.mass;
+                rigid(&mut f, (st.x, st.y, st.phi), bl.s1, bl.s2, th);
+                if st.direction != Direction::InPlane {
+                    continue;
+                }
+                let co = th.cos();
+                for a in 0..bl.n() {
+                    f[off + a] -= al * bl.p_rn[a] + g * co * bl.p_n[a];
+                }
+            }
+        }
+        f
+    }
+}

@@ -1,0 +1,35 @@
+//! Time integration of second-order mechanical systems M(t, q) q̈ = F(t, q, q̇).
+//!
+//! Systems implement [`SecondOrderSystem`]; the integrators (adaptive explicit Runge–Kutta,
+//! implicit HHT-α with Newton iterations) only see that trait, so the finite-element rotor
+//! with nonlinear elements and the bladed (time-periodic) systems share them.
+
+use crate::error::Result;
+
+/// A second-order system to integrate: residual r(t, q, v, a) = M a − F(t, q, v).
+///
+/// Methods take `&mut self` so implementations can keep work buffers and factorisations.
+pub trait SecondOrderSystem {
+    /// Number of generalised coordinates.
+    fn dim(&self) -> usize;
+    /// Acceleration a = M⁻¹ F(t, q, v) (explicit integrators).
+    fn acceleration(&mut self, t: f64, q: &[f64], v: &[f64], a: &mut [f64]) -> Result<()>;
+    /// Residual r = M a − F(t, q, v) (implicit integrators; zero on the solution).
+    fn residual(&mut self, t: f64, q: &[f64], v: &[f64], a: &[f64], r: &mut [f64]) -> Result<()>;
+    /// Factorises S = ca ∂r/∂a + cv ∂r/∂v + cq ∂r/∂q at (t, q, v, a) for [`Self::solve_newton`].
+    #[allow(clippy::too_many_arguments)]
+    fn factor_newton(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        a: &[f64],
+        ca: f64,
+        cv: f64,
+        cq: f64,
+    ) -> Result<()>;
+    /// Solves S x = b in place with the last factorisation.
+    fn solve_newton(&mut self, b: &mut [f64]) -> Result<()>;
+    /// Human-readable name of coordinate `i` for messages, e.g. `node 3 x`.
+    fn dof_name(&self, i: usize) -> String;
+}
