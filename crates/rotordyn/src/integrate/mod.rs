@@ -6,6 +6,9 @@
 
 use crate::error::Result;
 
+mod speed;
+pub use speed::SpeedProfile;
+
 /// A second-order system to integrate: residual r(t, q, v, a) = M a − F(t, q, v).
 ///
 /// Methods take `&mut self` so implementations can keep work buffers and factorisations.

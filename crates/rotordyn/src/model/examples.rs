@@ -62,6 +62,9 @@ pub fn friswell_5_9_1(elements: usize) -> Model {
             Bearing::isotropic(elements, 1e6, 0.0, "bearing 2"),
         ],
         dofs: DofSelection::default(),
+        blades: vec![],
+        nonlinear: Default::default(),
+        lumped: None,
     }
 }
 
@@ -81,6 +84,9 @@ pub fn pinned_beam(length: f64, diameter: f64, elements: usize) -> Model {
             Bearing::isotropic(elements, pin, 0.0, "b"),
         ],
         dofs: DofSelection::default(),
+        blades: vec![],
+        nonlinear: Default::default(),
+        lumped: None,
     }
 }
 
@@ -110,6 +116,9 @@ pub fn jeffcott(mass: f64, k: f64, c: f64) -> Model {
             torsion: false,
             axial: false,
         },
+        blades: vec![],
+        nonlinear: Default::default(),
+        lumped: None,
     }
 }
 

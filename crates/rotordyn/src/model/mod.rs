@@ -3,8 +3,11 @@
 //! A [`Model`] is built from a native TOML file ([`native`]), a ROSS file ([`ross`]), a built-in
 //! example ([`examples`]) or directly in Rust, and checked by [`Model::validate`].
 
+pub mod blades;
 pub mod examples;
+pub mod lumped;
 pub mod native;
+pub mod nonlinear;
 pub mod ross;
 mod validate;
 
@@ -258,6 +261,13 @@ pub struct Model {
     pub bearings: Vec<Bearing>,
     /// Degree-of-freedom groups kept.
     pub dofs: DofSelection,
+    /// Blade stages on disk nodes.
+    pub blades: Vec<blades::BladeSet>,
+    /// Nonlinear elements (squeeze-film dampers, rub, ball bearings).
+    pub nonlinear: nonlinear::NonlinearSpecs,
+    /// The paper's lumped blade–rotor–bearing model, when the file describes one instead of
+    /// (or besides) a shaft.
+    pub lumped: Option<lumped::LumpedModel>,
 }
 
 impl Model {

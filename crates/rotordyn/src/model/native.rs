@@ -29,6 +29,17 @@ struct File {
     seal: Vec<BearingIn>,
     #[serde(default)]
     pedestal: Vec<PedestalIn>,
+    #[serde(default)]
+    blades: Vec<super::blades::BladeSetIn>,
+    lumped: Option<super::lumped::LumpedIn>,
+    #[serde(default)]
+    sfd: Vec<super::nonlinear::SfdIn>,
+    #[serde(default)]
+    rub: Vec<super::nonlinear::RubIn>,
+    #[serde(default)]
+    ball_bearing: Vec<super::nonlinear::BallBearingIn>,
+    #[serde(default)]
+    blade_rub: Vec<super::nonlinear::BladeRubIn>,
 }
 
 #[derive(Deserialize)]
@@ -547,5 +558,16 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         point_masses,
         bearings,
         dofs,
+        blades: super::blades::parse_sets(&f.blades, origin)?,
+        nonlinear: super::nonlinear::parse(
+            &super::nonlinear::NonlinearIn {
+                sfd: f.sfd,
+                rub: f.rub,
+                ball_bearing: f.ball_bearing,
+                blade_rub: f.blade_rub,
+            },
+            origin,
+        )?,
+        lumped: f.lumped.as_ref().map(|l| super::lumped::parse(l, origin)).transpose()?,
     })
 }

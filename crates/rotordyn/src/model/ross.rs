@@ -296,6 +296,9 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         point_masses: vec![],
         bearings: vec![],
         dofs: DofSelection::default(),
+        blades: vec![],
+        nonlinear: Default::default(),
+        lumped: None,
     };
     for (key, value) in &doc {
         let Value::Table(t) = value else {
