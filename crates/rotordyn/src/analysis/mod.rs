@@ -1,6 +1,7 @@
 //! Analyses: each takes an assembled [`crate::assembly::RotorSystem`] and returns typed results.
 
 pub mod api684;
+mod band_cache;
 pub mod blade_alone;
 pub mod campbell;
 pub mod modal;

@@ -7,14 +7,18 @@ use faer::{c64, Mat};
 use crate::assembly::{RotorSystem, SystemMatrices};
 use crate::error::Result;
 use crate::linalg::eig::{dense_quadratic_eigen, submatrix, uncoupled_blocks, QuadraticEigen};
-use crate::linalg::reduced::{default_basis_size, lowest_quadratic_eigen_detailed, ReducedBasis};
+use crate::linalg::reduced::{
+    default_basis_size, lowest_from_projection, lowest_quadratic_eigen_detailed, ReducedBasis,
+};
+
+use super::band_cache::BandCache;
 
 /// Blocks with more DOFs than this use the reduced solver when only some modes are wanted.
 pub const DENSE_LIMIT: usize = 120;
 
 enum Method {
     Dense,
-    Reduced(ReducedBasis),
+    Reduced(ReducedBasis, Option<Box<BandCache>>),
     /// Nothing in the block depends on speed: solved once.
     Fixed(QuadraticEigen),
 }
@@ -60,11 +64,15 @@ impl<'a> EigenSolver<'a> {
                     .iter()
                     .all(|(a, b)| sub(a) == sub(b));
                 let method = match n_wanted {
-                    _ if constant && speeds.len() > 1 => Method::Fixed(dense_quadratic_eigen(
-                        &sub(&at_lo.m),
-                        &sub(&at_lo.c),
-                        &sub(&at_lo.k),
-                    )?),
+                    _ if constant && speeds.len() > 1 => {
+                        let (m, k) = (sub(&at_lo.m), sub(&at_lo.k));
+                        let scale = (0..m.nrows())
+                            .filter(|&i| m[(i, i)] > 0.0)
+                            .map(|i| (k[(i, i)].abs() / m[(i, i)]).sqrt())
+                            .fold(1.0, f64::max);
+                        let e = dense_quadratic_eigen(&m, &sub(&at_lo.c), &k)?;
+                        Method::Fixed(lowest_only(e, n_wanted, scale))
+                    }
                     Some(w) if idx.len() > DENSE_LIMIT => {
                         let m = sub(&at_lo.m);
                         let size = default_basis_size(w, idx.len());
@@ -74,7 +82,9 @@ impl<'a> EigenSolver<'a> {
                         } else {
                             (vec![sub(&at_lo.k)], size)
                         };
-                        Method::Reduced(ReducedBasis::new(&m, &ks, size)?)
+                        let basis = ReducedBasis::new(&m, &ks, size)?;
+                        let cache = BandCache::new(sys, &idx, &basis, speeds).map(Box::new);
+                        Method::Reduced(basis, cache)
                     }
                     _ => Method::Dense,
                 };
@@ -91,56 +101,97 @@ impl<'a> EigenSolver<'a> {
     /// Eigenpairs at `speed`, displacement parts embedded in the full DOF vector.
     pub fn solve(&self, speed: f64) -> Result<QuadraticEigen> {
         let n = self.sys.n();
-        let mut values = Vec::new();
-        let mut cols: Vec<(usize, Vec<c64>)> = Vec::new();
+        let mut parts: Vec<(std::borrow::Cow<QuadraticEigen>, &[usize])> = Vec::new();
         for b in &self.blocks {
-            let solved;
             let e = match &b.method {
-                Method::Fixed(e) => e,
+                Method::Fixed(e) => std::borrow::Cow::Borrowed(e),
                 method => {
-                    let SystemMatrices { m, c, g, k } = self.sys.block_matrices_at(speed, &b.idx);
-                    let d = Mat::from_fn(b.idx.len(), b.idx.len(), |i, j| {
-                        c[(i, j)] + speed * g[(i, j)]
-                    });
-                    solved = match method {
-                        Method::Reduced(basis) => {
-                            let w = self.n_wanted.unwrap_or(0);
-                            let r = lowest_quadratic_eigen_detailed(&m, &d, &k, w, basis)?;
-                            accept_reduced(r)
-                                .map_or_else(|| dense_quadratic_eigen(&m, &d, &k), Ok)?
-                        }
-                        _ => dense_quadratic_eigen(&m, &d, &k)?,
+                    let cached = match method {
+                        Method::Reduced(basis, Some(cache)) => self.cached(cache, speed, basis)?,
+                        _ => None,
                     };
-                    &solved
+                    std::borrow::Cow::Owned(match cached {
+                        Some(e) => e,
+                        None => self.block_solve(method, speed, &b.idx)?,
+                    })
                 }
             };
-            for (j, &v) in e.values.iter().enumerate() {
-                values.push(v);
-                cols.push((
-                    cols.len(),
-                    b.idx
-                        .iter()
-                        .enumerate()
-                        .map(|(i, _)| e.vectors[(i, j)])
-                        .collect(),
-                ));
-            }
-            let start = cols.len() - e.values.len();
-            for c in &mut cols[start..] {
-                let mut full = vec![c64::new(0.0, 0.0); n];
-                for (i, &gi) in b.idx.iter().enumerate() {
-                    full[gi] = c.1[i];
-                }
-                c.1 = full;
-            }
+            parts.push((e, &b.idx));
         }
-        let mut vectors = Mat::<c64>::zeros(n, values.len());
-        for (j, (_, col)) in cols.iter().enumerate() {
-            for i in 0..n {
-                vectors[(i, j)] = col[i];
+        let total: usize = parts.iter().map(|(e, _)| e.values.len()).sum();
+        let mut values = Vec::with_capacity(total);
+        let mut vectors = Mat::<c64>::zeros(n, total);
+        for (e, idx) in &parts {
+            for (j, &v) in e.values.iter().enumerate() {
+                let col = values.len();
+                values.push(v);
+                for (i, &gi) in idx.iter().enumerate() {
+                    vectors[(gi, col)] = e.vectors[(i, j)];
+                }
             }
         }
         Ok(QuadraticEigen { values, vectors })
+    }
+
+    /// A block solved from its dense matrices at `speed` (reduced with a dense fallback, or dense).
+    fn block_solve(&self, method: &Method, speed: f64, idx: &[usize]) -> Result<QuadraticEigen> {
+        let SystemMatrices { m, c, g, k } = self.sys.block_matrices_at(speed, idx);
+        let d = Mat::from_fn(idx.len(), idx.len(), |i, j| c[(i, j)] + speed * g[(i, j)]);
+        match method {
+            Method::Reduced(basis, _) => {
+                let w = self.n_wanted.unwrap_or(0);
+                let r = lowest_quadratic_eigen_detailed(&m, &d, &k, w, basis)?;
+                accept_reduced(r).map_or_else(|| dense_quadratic_eigen(&m, &d, &k), Ok)
+            }
+            _ => dense_quadratic_eigen(&m, &d, &k),
+        }
+    }
+}
+
+impl EigenSolver<'_> {
+    /// A reduced solve from the cached banded block; `None` when the cache does not apply
+    /// or a pair failed to refine (the caller then solves the block from dense matrices).
+    fn cached(
+        &self,
+        cache: &BandCache,
+        speed: f64,
+        basis: &ReducedBasis,
+    ) -> Result<Option<QuadraticEigen>> {
+        let Some(p) = cache.at(self.sys, speed, basis.vectors()) else {
+            return Ok(None);
+        };
+        let w = self.n_wanted.unwrap_or(0);
+        let [pm, pd, pk] = &p.projected;
+        Ok(accept_reduced(lowest_from_projection(
+            &p.system,
+            [pm, pd, pk],
+            w,
+            basis,
+        )?))
+    }
+}
+
+/// Margin of extra eigenvalues a fixed block keeps beyond the wanted ones (rigid-body pairs
+/// and ties at the cut).
+const FIXED_MARGIN: usize = 4;
+
+/// The eigenpairs of a speed-independent block that a sweep for `n_wanted` modes can use:
+/// the lowest `n_wanted` + margin by |λ| of those with Im λ ≥ 0 (conjugates of oscillating
+/// modes are never reported) or near zero (rigid-body pairs are counted in twos), where
+/// `scale` is the block's frequency scale √(max K_ii/M_ii).
+fn lowest_only(e: QuadraticEigen, n_wanted: Option<usize>, scale: f64) -> QuadraticEigen {
+    let Some(w) = n_wanted else { return e };
+    let mut keep: Vec<usize> = (0..e.values.len())
+        .filter(|&j| e.values[j].im >= 0.0 || e.values[j].norm() < 1e-3 * scale)
+        .collect();
+    keep.sort_by(|&a, &b| e.values[a].norm().total_cmp(&e.values[b].norm()));
+    keep.truncate(2 * w + FIXED_MARGIN);
+    keep.sort_unstable();
+    QuadraticEigen {
+        values: keep.iter().map(|&j| e.values[j]).collect(),
+        vectors: Mat::from_fn(e.vectors.nrows(), keep.len(), |i, c| {
+            e.vectors[(i, keep[c])]
+        }),
     }
 }
 

@@ -172,6 +172,17 @@ impl RotorSystem {
         }
     }
 
+    /// Calls `f(kind, i, j, v)` for every nonzero bearing entry at `speed` (global indices;
+    /// kind 0 = stiffness, 1 = damping, 2 = added mass).
+    pub fn for_each_bearing_entry(&self, speed: f64, mut f: impl FnMut(usize, usize, usize, f64)) {
+        for s in &self.bearings {
+            let bc = BearingCoefficients::of(&s.bearing, speed);
+            for (kind, a) in [&bc.k, &bc.c, &bc.m].into_iter().enumerate() {
+                stamp(a, s.node, s.link, &mut |i, j, v| f(kind, i, j, v));
+            }
+        }
+    }
+
     /// Diagonals of M and K at `speed`.
     pub fn diagonals_at(&self, speed: f64) -> (Vec<f64>, Vec<f64>) {
         let n = self.n();

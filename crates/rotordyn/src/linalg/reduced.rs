@@ -35,6 +35,7 @@ pub fn default_basis_size(n_wanted: usize, n: usize) -> usize {
 }
 
 /// Frequency scale √(max K_ii / M_ii), at least 1 (as in `analysis::modal::frequency_scale`).
+#[cfg(test)]
 fn frequency_scale(m: &Mat<f64>, k: &Mat<f64>) -> f64 {
     (0..m.nrows())
         .filter(|&i| m[(i, i)] > 0.0)
@@ -232,12 +233,34 @@ pub fn lowest_quadratic_eigen(
     Ok(lowest_quadratic_eigen_detailed(m, d, k, n_wanted, basis)?.eigen)
 }
 
-/// Banded copies of M, D, K with a common band, and their norms.
-struct BandSystem {
+/// Banded M, D, K with a common band, and their norms.
+#[derive(Debug, Clone)]
+pub struct BandSystem {
     m: BandMatrix<f64>,
     d: BandMatrix<f64>,
     k: BandMatrix<f64>,
     norms: [f64; 3],
+}
+
+impl BandSystem {
+    /// The problem λ²M + λD + K from band matrices of equal size and band.
+    pub fn new(m: BandMatrix<f64>, d: BandMatrix<f64>, k: BandMatrix<f64>) -> BandSystem {
+        BandSystem {
+            norms: [m.norm_frobenius(), d.norm_frobenius(), k.norm_frobenius()],
+            m,
+            d,
+            k,
+        }
+    }
+
+    /// Frequency scale √(max K_ii / M_ii), at least 1 (as [`frequency_scale`]).
+    fn frequency_scale(&self) -> f64 {
+        (0..self.m.n)
+            .filter(|&i| self.m.get(i, i) > 0.0)
+            .map(|i| (self.k.get(i, i).abs() / self.m.get(i, i)).sqrt())
+            .fold(0.0, f64::max)
+            .max(1.0)
+    }
 }
 
 /// Scratch space of the refinement of one eigenvalue.
@@ -262,9 +285,25 @@ fn norm2(a: &[c64]) -> f64 {
 impl BandSystem {
     /// Computes M x, D x, K x into the work vectors.
     fn apply(&self, x: &[c64], w: &mut Work) {
-        self.m.mul_vec(x, &mut w.mx);
-        self.d.mul_vec(x, &mut w.dx);
-        self.k.mul_vec(x, &mut w.kx);
+        // One pass over the common band for all three products.
+        let (n, kl, ku) = (self.m.n, self.m.kl, self.m.ku);
+        let ld = kl + ku + 1;
+        let zero = c64::new(0.0, 0.0);
+        w.mx.fill(zero);
+        w.dx.fill(zero);
+        w.kx.fill(zero);
+        let (md, dd, kd) = (&self.m.data, &self.d.data, &self.k.data);
+        for (j, &xj) in x.iter().enumerate() {
+            let i0 = j.saturating_sub(ku);
+            let i1 = (j + kl).min(n - 1);
+            let base = j * ld + ku - j;
+            for i in i0..=i1 {
+                let e = base + i;
+                w.mx[i] += xj * md[e];
+                w.dx[i] += xj * dd[e];
+                w.kx[i] += xj * kd[e];
+            }
+        }
     }
 
     /// Relative residual of (λ, x) from the products in `w`.
@@ -348,7 +387,7 @@ impl BandSystem {
                 // The residual is normwise; low modes of stiff FE models gain accuracy in λ
                 // for a step or two beyond it, until λ settles.
                 settled += 1;
-                if settled > 2 || (lambda - last).norm() <= 1e-14 * lambda.norm() {
+                if settled > 1 || (lambda - last).norm() <= 1e-14 * lambda.norm() {
                     break;
                 }
             } else if step > fixed_steps + 3 && res > 0.5 * prev {
@@ -439,41 +478,52 @@ pub fn lowest_quadratic_eigen_detailed(
         .iter()
         .map(|a| bandwidths(a))
         .fold((0, 0), |(l, u), (kl, ku)| (l.max(kl), u.max(ku)));
-    let mb = BandMatrix::from_dense_with(m, kl, ku)?;
-    let db = BandMatrix::from_dense_with(d, kl, ku)?;
-    let kb = BandMatrix::from_dense_with(k, kl, ku)?;
-    let sys = BandSystem {
-        norms: [
-            mb.norm_frobenius(),
-            db.norm_frobenius(),
-            kb.norm_frobenius(),
-        ],
-        m: mb,
-        d: db,
-        k: kb,
-    };
+    let sys = BandSystem::new(
+        BandMatrix::from_dense_with(m, kl, ku)?,
+        BandMatrix::from_dense_with(d, kl, ku)?,
+        BandMatrix::from_dense_with(k, kl, ku)?,
+    );
+    let (mr, dr, kr) = (
+        project(&sys.m, &basis.phi),
+        project(&sys.d, &basis.phi),
+        project(&sys.k, &basis.phi),
+    );
+    lowest_from_projection(&sys, [&mr, &dr, &kr], n_wanted, basis)
+}
 
-    // Projection Φᵀ A Φ using the band of A.
+/// Φᵀ A Φ for a banded A.
+pub fn project(a: &BandMatrix<f64>, phi: &Mat<f64>) -> Mat<f64> {
+    let (n, nb) = (phi.nrows(), phi.ncols());
+    let mut aphi = Mat::<f64>::zeros(n, nb);
+    for j in 0..nb {
+        a.mul_vec(phi.col_as_slice(j), aphi.col_as_slice_mut(j));
+    }
+    let mut r = Mat::<f64>::zeros(nb, nb);
+    matmul(
+        r.as_mut(),
+        Accum::Replace,
+        phi.transpose(),
+        aphi.as_ref(),
+        1.0,
+        Par::Seq,
+    );
+    r
+}
+
+/// [`lowest_quadratic_eigen_detailed`] for a banded problem whose projections
+/// `[ΦᵀMΦ, ΦᵀDΦ, ΦᵀKΦ]` on `basis` are already known.
+pub fn lowest_from_projection(
+    sys: &BandSystem,
+    projected: [&Mat<f64>; 3],
+    n_wanted: usize,
+    basis: &ReducedBasis,
+) -> Result<LowestEigen> {
+    let n = basis.n();
+    let (kl, ku) = (sys.m.kl, sys.m.ku);
     let phi = &basis.phi;
     let nb = phi.ncols();
-    let project = |a: &BandMatrix<f64>| -> Mat<f64> {
-        let mut aphi = Mat::<f64>::zeros(n, nb);
-        for j in 0..nb {
-            a.mul_vec(phi.col_as_slice(j), aphi.col_as_slice_mut(j));
-        }
-        let mut r = Mat::<f64>::zeros(nb, nb);
-        matmul(
-            r.as_mut(),
-            Accum::Replace,
-            phi.transpose(),
-            aphi.as_ref(),
-            1.0,
-            Par::Seq,
-        );
-        r
-    };
-    let (mr, dr, kr) = (project(&sys.m), project(&sys.d), project(&sys.k));
-    let red = dense_quadratic_eigen(&mr, &dr, &kr)?;
+    let [mr, dr, kr] = projected;
+    let red = dense_quadratic_eigen(mr, dr, kr)?;
 
     let lift = |j: usize| -> Vec<c64> {
         let mut x = vec![c64::new(0.0, 0.0); n];
@@ -493,7 +543,7 @@ pub fn lowest_quadratic_eigen_detailed(
         x
     };
 
-    let scale = frequency_scale(m, k);
+    let scale = sys.frequency_scale();
     let rigid_tol = RIGID_FRACTION * scale;
     let osc_tol = OSCILLATING_FRACTION * scale;
     let mut work = Work {
