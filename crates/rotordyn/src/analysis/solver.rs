@@ -6,7 +6,9 @@ use faer::{c64, Mat};
 
 use crate::assembly::{RotorSystem, SystemMatrices};
 use crate::error::Result;
-use crate::linalg::eig::{dense_quadratic_eigen, submatrix, uncoupled_blocks, QuadraticEigen};
+use crate::linalg::eig::{
+    dense_quadratic_eigen, submatrix, uncoupled_blocks, undamped_symmetric_eigen, QuadraticEigen,
+};
 use crate::linalg::reduced::{
     default_basis_size, lowest_from_projection, lowest_quadratic_eigen_detailed, ReducedBasis,
 };
@@ -70,7 +72,12 @@ impl<'a> EigenSolver<'a> {
                             .filter(|&i| m[(i, i)] > 0.0)
                             .map(|i| (k[(i, i)].abs() / m[(i, i)]).sqrt())
                             .fold(1.0, f64::max);
-                        let e = dense_quadratic_eigen(&m, &sub(&at_lo.c), &k)?;
+                        let c = sub(&at_lo.c);
+                        let undamped = c.col_iter().all(|col| col.iter().all(|v| *v == 0.0));
+                        let e = match undamped.then(|| undamped_symmetric_eigen(&m, &k)) {
+                            Some(Some(e)) => e,
+                            _ => dense_quadratic_eigen(&m, &c, &k)?,
+                        };
                         Method::Fixed(lowest_only(e, n_wanted, scale))
                     }
                     Some(w) if idx.len() > DENSE_LIMIT => {

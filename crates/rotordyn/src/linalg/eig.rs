@@ -111,6 +111,51 @@ pub fn dense_quadratic_eigen(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result
     Ok(QuadraticEigen { values, vectors })
 }
 
+/// All eigenpairs of (λ²M + K) x = 0 for symmetric M (positive definite) and K, through the
+/// symmetric eigenproblem of L⁻¹KL⁻ᵀ (M = LLᵀ): λ = ±i√μ, or ±√(−μ) for μ < 0.
+///
+/// Returns `None` when M or K is not symmetric or M is not positive definite (the caller
+/// then uses [`dense_quadratic_eigen`]). Same layout as that function: 2n values, one
+/// displacement vector per value.
+pub fn undamped_symmetric_eigen(m: &Mat<f64>, k: &Mat<f64>) -> Option<QuadraticEigen> {
+    use faer::linalg::triangular_solve::{
+        solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+    };
+    let n = m.nrows();
+    let sym = |a: &Mat<f64>| (0..n).all(|j| (0..j).all(|i| a[(i, j)] == a[(j, i)]));
+    if !sym(m) || !sym(k) {
+        return None;
+    }
+    let llt = m.llt(faer::Side::Lower).ok()?;
+    let l = llt.L();
+    let mut x = k.clone();
+    solve_lower_triangular_in_place(l, x.as_mut(), faer::Par::Seq);
+    let mut a = x.transpose().to_owned();
+    solve_lower_triangular_in_place(l, a.as_mut(), faer::Par::Seq);
+    let a = Mat::from_fn(n, n, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
+    let evd = a.self_adjoint_eigen(faer::Side::Lower).ok()?;
+    let mut v = evd.U().to_owned();
+    solve_upper_triangular_in_place(l.transpose(), v.as_mut(), faer::Par::Seq);
+    let mu = evd.S().column_vector();
+    let mut values = Vec::with_capacity(2 * n);
+    let mut vectors = Mat::<c64>::zeros(n, 2 * n);
+    for j in 0..n {
+        let root = mu[j].abs().sqrt();
+        let (p, q) = if mu[j] >= 0.0 {
+            (c64::new(0.0, root), c64::new(0.0, -root))
+        } else {
+            (c64::new(root, 0.0), c64::new(-root, 0.0))
+        };
+        for (c, val) in [(2 * j, p), (2 * j + 1, q)] {
+            values.push(val);
+            for i in 0..n {
+                vectors[(i, c)] = c64::new(v[(i, j)], 0.0);
+            }
+        }
+    }
+    Some(QuadraticEigen { values, vectors })
+}
+
 /// Groups of DOFs that no nonzero of M, D or K couples to each other (connected components of
 /// the coupling graph), each sorted.
 pub fn uncoupled_blocks(mats: &[&Mat<f64>]) -> Vec<Vec<usize>> {
@@ -182,6 +227,32 @@ pub fn block_quadratic_eigen(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn undamped_symmetric_matches_the_state_matrix() {
+        // Torsion block of the Friswell rotor (undamped, symmetric, with a rigid-body mode).
+        let model = crate::model::examples::friswell_5_9_1(6);
+        let sys = crate::assembly::RotorSystem::assemble(&model).unwrap();
+        let idx: Vec<usize> = (0..sys.n())
+            .filter(|&i| sys.dofs.groups()[i] == crate::assembly::DofGroup::Torsion)
+            .collect();
+        let (m, k) = (submatrix(&sys.m0, &idx), submatrix(&sys.k0, &idx));
+        let zero = Mat::<f64>::zeros(idx.len(), idx.len());
+        let sorted = |e: &QuadraticEigen| {
+            let mut v: Vec<f64> = e.values.iter().map(|l| l.norm()).collect();
+            v.sort_by(f64::total_cmp);
+            v
+        };
+        let a = sorted(&undamped_symmetric_eigen(&m, &k).unwrap());
+        let b = sorted(&dense_quadratic_eigen(&m, &zero, &k).unwrap());
+        let top = b.iter().fold(0.0f64, |x, y| x.max(y.abs()));
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(&b) {
+            // Both are backward stable; the double zero (rigid-body) eigenvalue is perturbed to
+            // O(√ε)·scale ≈ 1e-8·top in the first-order form, the others to O(ε)·top.
+            assert!((x - y).abs() < 1e-7 * top, "{x} vs {y}");
+        }
+    }
 
     #[test]
     fn blocks_give_the_same_eigenvalues_as_the_whole() {
