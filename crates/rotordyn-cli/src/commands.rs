@@ -44,7 +44,8 @@ pub fn demo(out: &Path) -> Result<()> {
 pub fn example(name: &str, output: Option<&Path>) -> Result<()> {
     let text = match name {
         "friswell" | "friswell_5_9_1" => examples::FRISWELL_TOML,
-        other => bail!("unknown example '{other}'; available: friswell"),
+        "brsb" => examples::BRSB_TOML,
+        other => bail!("unknown example '{other}'; available: friswell, brsb"),
     };
     match output {
         Some(p) => {
@@ -107,6 +108,9 @@ fn write_campbell_files(dir: &Path, c: &analysis::CampbellResult, orders: &[f64]
 
 /// Modal analysis at one speed.
 pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result<()> {
+    if crate::cmd_bladed::is_bladed(path)? {
+        return crate::cmd_bladed::modal(path, speed, modes, out);
+    }
     let (_, sys) = load(path)?;
     let w = units::parse_speed(speed)?;
     let r = analysis::modal(
@@ -136,6 +140,9 @@ pub fn campbell(
     orders: &[f64],
     out: &OutputArgs,
 ) -> Result<()> {
+    if crate::cmd_bladed::is_bladed(path)? {
+        return crate::cmd_bladed::campbell(path, speeds, modes, orders, out);
+    }
     let (_, sys) = load(path)?;
     let speeds = units::parse_speed_range(speeds)?;
     if let Some(o) = orders.iter().find(|o| !(o.is_finite() && **o > 0.0)) {

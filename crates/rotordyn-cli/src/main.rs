@@ -1,8 +1,10 @@
 //! `rotordyn`: command line over the rotordyn library.
 
 mod cmd_blade;
+mod cmd_bladed;
 mod cmd_stability;
 mod cmd_static;
+mod cmd_transient;
 mod cmd_unbalance;
 mod commands;
 mod io;
@@ -39,9 +41,9 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "rotordyn-demo")]
         out: PathBuf,
     },
-    /// Write a built-in example model file (friswell).
+    /// Write a built-in example model file (friswell, brsb).
     Example {
-        /// Example name: friswell.
+        /// Example name: friswell, brsb.
         name: String,
         /// Output file (default: stdout).
         #[arg(short, long)]
@@ -90,6 +92,8 @@ enum Command {
     Static(cmd_static::StaticArgs),
     /// Level I stability: log decrement of the first forward mode against cross-coupling.
     Stability(cmd_stability::StabilityArgs),
+    /// Time integration at constant speed or over a run-up: orbits, spectra, Poincaré, waterfall.
+    Transient(cmd_transient::TransientArgs),
     #[command(flatten)]
     Forced(cmd_unbalance::Forced),
     /// Undamped critical speed map: critical speeds against bearing stiffness.
@@ -129,6 +133,7 @@ fn main() -> ExitCode {
         Command::Blade(args) => cmd_blade::run(&args),
         Command::Static(args) => cmd_static::run(&args),
         Command::Stability(args) => cmd_stability::run(&args),
+        Command::Transient(args) => cmd_transient::run(&args),
         Command::Forced(c) => c.run(),
         Command::Ucs {
             model,

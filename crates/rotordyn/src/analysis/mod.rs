@@ -3,11 +3,17 @@
 pub mod api684;
 mod band_cache;
 pub mod blade_alone;
+pub mod bladed_campbell;
+pub mod bladed_modal;
 pub mod campbell;
+pub mod coleman;
+pub mod floquet;
 pub mod modal;
+pub mod signal;
 pub mod solver;
 pub mod stability;
 pub mod static_load;
+pub mod transient;
 pub mod ucs;
 pub mod unbalance;
 

@@ -99,7 +99,8 @@ pub struct Eccentricity {
     pub phi: usize,
     /// Mass times eccentricity m·e, kg·m.
     pub me: f64,
-    /// m·e², kg·m² (already in the rotor's polar inertia if the builder put it there).
+    /// m·e², kg·m²: added to the hub's polar inertia here (the rotor's own polar inertia
+    /// must be about the mass centre, without m·e²).
     pub me2: f64,
     /// Angle of the mass from the rotor's reference, rad.
     pub phase: f64,
@@ -194,10 +195,29 @@ impl BladedSystem {
     /// acceleration `accel` (rad/s²).
     pub fn periodic_matrices(&self, angle: f64, speed: f64, accel: f64) -> PeriodicMatrices {
         let n = self.n();
+        let mut out = PeriodicMatrices {
+            m: Mat::zeros(n, n),
+            c: Mat::zeros(n, n),
+            k: Mat::zeros(n, n),
+        };
+        self.periodic_matrices_into(angle, speed, accel, &mut out);
+        out
+    }
+
+    /// [`Self::periodic_matrices`] into preallocated n × n matrices (overwritten), for
+    /// time integration without allocation.
+    pub fn periodic_matrices_into(
+        &self,
+        angle: f64,
+        speed: f64,
+        accel: f64,
+        out: &mut PeriodicMatrices,
+    ) {
         let nr = self.n_rotor();
-        let mut m = Mat::<f64>::zeros(n, n);
-        let mut c = Mat::<f64>::zeros(n, n);
-        let mut k = Mat::<f64>::zeros(n, n);
+        let PeriodicMatrices { m, c, k } = out;
+        m.as_mut().fill(0.0);
+        c.as_mut().fill(0.0);
+        k.as_mut().fill(0.0);
         for i in 0..nr {
             for j in 0..nr {
                 m[(i, j)] = self.m[(i, j)];
@@ -227,15 +247,7 @@ impl BladedSystem {
             k[(p, p)] -= g * s1 * s;
         };
         for e in &self.eccentricities {
-            rigid(
-                &mut m,
-                &mut c,
-                &mut k,
-                (e.x, e.y, e.phi),
-                e.me,
-                e.me2,
-                angle + e.phase,
-            );
+            rigid(m, c, k, (e.x, e.y, e.phi), e.me, e.me2, angle + e.phase);
         }
         for (si, st) in self.stages.iter().enumerate() {
             for (bi, bl) in st.blades.iter().enumerate() {
@@ -247,13 +259,12 @@ impl BladedSystem {
                 // Blade mass translates with the hub.
                 m[(x, x)] += bl.mass;
                 m[(y, y)] += bl.mass;
-                rigid(&mut m, &mut c, &mut k, (x, y, p), bl.s1, bl.s2, th);
+                rigid(m, c, k, (x, y, p), bl.s1, bl.s2, th);
                 for a in 0..nb {
                     for b in 0..nb {
                         m[(off + a, off + b)] = bl.m[(a, b)];
                         c[(off + a, off + b)] = bl.c[(a, b)];
-                        k[(off + a, off + b)] =
-                            bl.k[(a, b)] + w2 * (bl.kg[(a, b)] - bl.ms[(a, b)]);
+                        k[(off + a, off + b)] = bl.k[(a, b)] + w2 * (bl.kg[(a, b)] - bl.ms[(a, b)]);
                     }
                 }
                 if st.direction != Direction::InPlane {
@@ -277,15 +288,20 @@ impl BladedSystem {
                 }
             }
         }
-        PeriodicMatrices { m, c, k }
     }
 
     /// Right-hand side f(t) at rotor angle `angle`, speed `speed`, acceleration `accel`:
     /// rotor force, gravity and centrifugal loads of blades and eccentric masses, and the
     /// inertia loads of an angular acceleration.
     pub fn forcing(&self, angle: f64, speed: f64, accel: f64) -> Vec<f64> {
-        let n = self.n();
-        let mut f = vec![0.0; n];
+        let mut f = vec![0.0; self.n()];
+        self.forcing_into(angle, speed, accel, &mut f);
+        f
+    }
+
+    /// [`Self::forcing`] into a preallocated vector of length n (overwritten).
+    pub fn forcing_into(&self, angle: f64, speed: f64, accel: f64, f: &mut [f64]) {
+        f.fill(0.0);
         f[..self.n_rotor()].copy_from_slice(&self.rotor_force);
         let (w2, al, g) = (speed * speed, accel, self.gravity);
         for &t in &self.torsion {
@@ -300,14 +316,14 @@ impl BladedSystem {
             f[p] -= s2 * al + g * s1 * co;
         };
         for e in &self.eccentricities {
-            rigid(&mut f, (e.x, e.y, e.phi), e.me, e.me2, angle + e.phase);
+            rigid(f, (e.x, e.y, e.phi), e.me, e.me2, angle + e.phase);
         }
         for (si, st) in self.stages.iter().enumerate() {
             for (bi, bl) in st.blades.iter().enumerate() {
                 let off = self.blade_offset(si, bi);
                 let th = angle + st.angles[bi];
                 f[st.y] -= g * bl.mass;
-                rigid(&mut f, (st.x, st.y, st.phi), bl.s1, bl.s2, th);
+                rigid(f, (st.x, st.y, st.phi), bl.s1, bl.s2, th);
                 if st.direction != Direction::InPlane {
                     continue;
                 }
@@ -317,6 +333,5 @@ impl BladedSystem {
                 }
             }
         }
-        f
     }
 }

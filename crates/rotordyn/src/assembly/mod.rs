@@ -1,7 +1,9 @@
 //! Assembly: degree-of-freedom map and global matrices of a model.
 
 pub mod bladed;
+pub mod bladed_build;
 mod dofs;
+pub mod nonlinear_build;
 mod system;
 
 pub use dofs::{Dof, DofGroup, DofMap};

@@ -3,12 +3,17 @@
 //! Local node ordering is `[x, y, z, rx, ry, rz]` (see [`crate::assembly::Dof`]); two-node
 //! elements stack two such blocks.
 
+pub mod ball_bearing;
 pub mod bearing;
 pub mod blade;
+pub mod blade_rub;
+pub mod contact;
 pub mod disk;
 pub mod nonlinear;
 pub mod quadrature;
+pub mod rub;
 pub mod section;
+pub mod sfd;
 pub mod shaft;
 
 /// A dense 12×12 element matrix in local ordering (two nodes × six DOFs).

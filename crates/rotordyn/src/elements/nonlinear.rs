@@ -93,8 +93,24 @@ pub fn jacobian_error(
                 vp[j] += h;
                 vm[j] -= h;
             }
-            let fp = evaluate_owned(el, &NlInput { q: &qp, v: &vp, ..*input }).0;
-            let fm = evaluate_owned(el, &NlInput { q: &qm, v: &vm, ..*input }).0;
+            let fp = evaluate_owned(
+                el,
+                &NlInput {
+                    q: &qp,
+                    v: &vp,
+                    ..*input
+                },
+            )
+            .0;
+            let fm = evaluate_owned(
+                el,
+                &NlInput {
+                    q: &qm,
+                    v: &vm,
+                    ..*input
+                },
+            )
+            .0;
             for i in 0..n {
                 let fd = (fp[i] - fm[i]) / (2.0 * h);
                 err[which] = err[which].max((fd - an[i * n + j]).abs() / big);

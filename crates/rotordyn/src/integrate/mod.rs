@@ -8,6 +8,17 @@ use crate::error::Result;
 
 mod speed;
 pub use speed::SpeedProfile;
+pub mod bladed;
+pub mod dopri;
+pub mod fe_system;
+pub mod hht;
+pub mod reduction;
+pub mod result;
+pub use dopri::{dopri5, DopriOptions};
+pub use fe_system::{FeOptions, FeTransient, HarmonicForce};
+pub use hht::{hht, HhtOptions};
+pub use reduction::{required_dofs, CraigBampton};
+pub use result::{OutputSpec, Stats, TransientResult};
 
 /// A second-order system to integrate: residual r(t, q, v, a) = M a − F(t, q, v).
 ///

@@ -71,7 +71,7 @@ mod tests {
             duration: 2.0,
         };
         // Trapezoid rule on a piecewise-linear Ω is exact when the kink is a grid point.
-        let n = 4000;
+        let n = 3000; // h = 1 ms: the kink at t = 2 s is a grid point
         let h = 3.0 / n as f64;
         let mut int = 0.0;
         for i in 0..n {

@@ -124,3 +124,110 @@ pub fn jeffcott(mass: f64, k: f64, c: f64) -> Model {
 
 /// Native TOML text of the Friswell rotor, as written by `rotordyn example friswell`.
 pub const FRISWELL_TOML: &str = include_str!("../../../../examples/friswell_5_9_1.toml");
+
+/// The seed paper's blade–rotor–bearing system in lumped form: two bearing stations, one
+/// disk, four in-plane Ti-6Al-4V blades (values of a small aero-engine compressor stage on a
+/// rig; the paper gives none). The same model as [`BRSB_TOML`] (sources in its comments).
+pub fn brsb() -> Model {
+    use super::blades::BladeRow;
+    use super::lumped::{LumpedModel, STANDARD_GRAVITY};
+    use crate::elements::blade::{BladeGeometry, Direction};
+    let n = 4;
+    let (e, nu) = (110e9, 0.34);
+    let row = BladeRow {
+        tag: "blades".into(),
+        angles: (0..n)
+            .map(|i| std::f64::consts::TAU * i as f64 / n as f64)
+            .collect(),
+        geometry: BladeGeometry {
+            length: 0.15,
+            root_radius: 0.12,
+            width_root: 0.012,
+            width_tip: 0.006,
+            thickness_root: 0.05,
+            thickness_tip: 0.04,
+            e,
+            g: e / (2.0 * (1.0 + nu)),
+            rho: 4430.0,
+            elements: 8,
+            shear: true,
+            rotary_inertia: true,
+        },
+        direction: Direction::InPlane,
+        alpha: 0.0,
+        beta: 2e-7,
+        e_factors: vec![1.0; n],
+        mass_factors: vec![1.0; n],
+    };
+    Model {
+        name: "BRSB: four-blade lumped blade-rotor-bearing system".into(),
+        shaft: vec![],
+        disks: vec![],
+        point_masses: vec![],
+        bearings: vec![],
+        dofs: DofSelection::default(),
+        blades: vec![],
+        nonlinear: brsb_nonlinear(),
+        lumped: Some(LumpedModel {
+            m1: 3.0,
+            m2: 12.0,
+            m3: 3.0,
+            j: 0.0864,
+            e: 5e-6,
+            e_phase: 0.0,
+            k13: 3e7,
+            k23: 3e7,
+            kb1: [1e7, 1e7],
+            kb3: [1e7, 1e7],
+            c1: 1000.0,
+            c2: 20.0,
+            c3: 1000.0,
+            k_phi: 2.0e5,
+            c_t: 2.0,
+            gravity: STANDARD_GRAVITY,
+            blades: Some(row),
+        }),
+    }
+}
+
+/// The SFDs at both stations and the casing of [`brsb`] (as in [`BRSB_TOML`]).
+fn brsb_nonlinear() -> super::nonlinear::NonlinearSpecs {
+    use super::nonlinear::{BladeRubSpec, CasingGap, NonlinearSpecs, SfdSpec};
+    use crate::elements::blade_rub::BladeRubParams;
+    use crate::elements::contact::{Penalty, DEFAULT_DAMPING_DEPTH};
+    use crate::elements::rub::Friction;
+    use crate::elements::sfd::SfdParams;
+    let sfd = |i: usize, node: usize| SfdSpec {
+        node,
+        tag: format!("SFD {node}"),
+        location: format!("brsb.toml: sfd {i}"),
+        params: SfdParams::new(0.05, 0.02, 2e-4, 0.01, 1e9),
+    };
+    NonlinearSpecs {
+        sfd: vec![sfd(0, 1), sfd(1, 3)],
+        blade_rub: vec![BladeRubSpec {
+            stage: None,
+            tag: "casing".into(),
+            location: "brsb.toml: blade_rub 0".into(),
+            gap: CasingGap::Clearance(1e-4),
+            params: BladeRubParams {
+                clearance: 0.0,
+                contact: Penalty {
+                    stiffness: 2e6,
+                    damping: 0.0,
+                    depth: DEFAULT_DAMPING_DEPTH,
+                },
+                friction: 0.15,
+                model: Friction::Smooth,
+                v_eps: crate::elements::rub::DEFAULT_V_EPS,
+                offset: [0.0, 0.0],
+                ovality: 0.0,
+                ovality_angle: 0.0,
+            },
+        }],
+        ..Default::default()
+    }
+}
+
+/// Native TOML text of [`brsb`], as written by `rotordyn example brsb`.
+pub const BRSB_TOML: &str = include_str!("../../../../examples/brsb.toml");

@@ -303,7 +303,9 @@ impl Model {
         let n = self.n_shaft_nodes();
         let mut z = vec![0.0; n];
         let mut set = vec![false; n];
-        set[0] = n > 0;
+        if n > 0 {
+            set[0] = true;
+        }
         let mut elems: Vec<&ShaftElement> = self.shaft.iter().collect();
         elems.sort_by_key(|e| e.node);
         for e in elems {

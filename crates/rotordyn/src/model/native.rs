@@ -568,6 +568,10 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
             },
             origin,
         )?,
-        lumped: f.lumped.as_ref().map(|l| super::lumped::parse(l, origin)).transpose()?,
+        lumped: f
+            .lumped
+            .as_ref()
+            .map(|l| super::lumped::parse(l, origin))
+            .transpose()?,
     })
 }

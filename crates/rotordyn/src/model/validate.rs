@@ -128,6 +128,13 @@ fn check_bearing(origin: &str, i: usize, b: &Bearing, model: &Model) -> Result<(
 impl Model {
     /// Checks every value and reference; `origin` names the source in messages.
     pub fn validate(&self, origin: &str) -> Result<()> {
+        if let Some(l) = &self.lumped {
+            l.validate(&format!("{origin}: lumped"))?;
+            if self.shaft.is_empty() {
+                // A lumped model needs no shaft; blade rows on FE disks would.
+                return super::blades::check_sets(self, origin);
+            }
+        }
         if self.shaft.is_empty() {
             return Err(Error::invalid(
                 origin,
@@ -286,6 +293,7 @@ impl Model {
                 ));
             }
         }
+        super::blades::check_sets(self, origin)?;
         Ok(())
     }
 }

@@ -5,3 +5,4 @@ pub mod forced;
 pub mod plots;
 pub mod svg;
 pub mod table;
+pub mod transient_out;

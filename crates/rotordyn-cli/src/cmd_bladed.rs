@@ -1,0 +1,325 @@
+//! `rotordyn modal` and `rotordyn campbell` on bladed models (a `[lumped]` model or blade
+//! rows on disks): coupled rotor–blade modes by Coleman coordinates or Floquet theory.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::Result;
+use rotordyn::analysis::bladed_campbell::{
+    bladed_campbell_with, BladedCampbellOptions, BladedCampbellResult,
+};
+use rotordyn::analysis::bladed_modal::{
+    bladed_modal, BladedModalOptions, BladedModalResult, BladedMode, Coupling, Frame,
+};
+use rotordyn::analysis::ModeKind;
+use rotordyn::assembly::bladed::BladedSystem;
+use rotordyn::assembly::RotorSystem;
+use rotordyn::model::Model;
+use rotordyn::output::svg::{palette, Chart, Series, Stroke, Style};
+use rotordyn::output::table;
+use rotordyn::units;
+
+use crate::io::{out_dir, print_json, progress, write};
+use crate::OutputArgs;
+
+const HZ: f64 = 1.0 / (2.0 * std::f64::consts::PI);
+
+/// The model has blades (a lumped model or blade rows on disks).
+pub fn is_bladed(path: &Path) -> Result<bool> {
+    let model = Model::from_file(path)?;
+    Ok(model.lumped.is_some() || !model.blades.is_empty())
+}
+
+/// Builds the bladed system at a speed (FE bearings depend on speed).
+enum Source {
+    Lumped(BladedSystem),
+    Fe(Box<Model>, Box<RotorSystem>),
+}
+
+impl Source {
+    fn load(path: &Path) -> Result<Source> {
+        let model = Model::from_file(path)?;
+        Ok(match &model.lumped {
+            Some(l) => Source::Lumped(BladedSystem::from_lumped(l)?),
+            None => {
+                let sys = RotorSystem::assemble(&model)?;
+                Source::Fe(Box::new(model), Box::new(sys))
+            }
+        })
+    }
+    fn at(&self, speed: f64) -> rotordyn::error::Result<BladedSystem> {
+        match self {
+            Source::Lumped(s) => Ok(s.clone()),
+            Source::Fe(m, s) => BladedSystem::from_model(m, s, speed),
+        }
+    }
+}
+
+/// `rotordyn modal` on a bladed model.
+pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result<()> {
+    let src = Source::load(path)?;
+    let w = units::parse_speed(speed)?;
+    let sys = src.at(w)?;
+    let r = bladed_modal(
+        &sys,
+        w,
+        &BladedModalOptions {
+            n_modes: Some(modes),
+            ..Default::default()
+        },
+    )?;
+    if out.json {
+        print_json(&r)?;
+    } else {
+        print!("{}", modal_table(&r));
+    }
+    if let Some(dir) = &out.out {
+        out_dir(dir)?;
+        write(dir, "modes.csv", &modal_csv(&r))?;
+    }
+    Ok(())
+}
+
+/// `rotordyn campbell` on a bladed model.
+pub fn campbell(
+    path: &Path,
+    speeds: &str,
+    modes: usize,
+    orders: &[f64],
+    out: &OutputArgs,
+) -> Result<()> {
+    let src = Source::load(path)?;
+    let speeds = units::parse_speed_range(speeds)?;
+    let opts = BladedCampbellOptions {
+        n_modes: modes,
+        ..Default::default()
+    };
+    let bar = progress(speeds.len() as u64);
+    let c = bladed_campbell_with(&|s| src.at(s), &speeds, &opts, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    if out.json {
+        print_json(&c)?;
+    } else {
+        print!("{}", campbell_table(&c));
+    }
+    if let Some(dir) = &out.out {
+        out_dir(dir)?;
+        write(dir, "campbell.csv", &campbell_csv(&c))?;
+        write(dir, "campbell.svg", &campbell_svg(&c, orders))?;
+    }
+    Ok(())
+}
+
+fn kind_label(kind: ModeKind, nd: Option<usize>, cw: Option<Coupling>) -> String {
+    let k = table::kind_name(kind);
+    match (nd, cw) {
+        (Some(d), Some(c)) => format!("{k} {d}ND{}", coupling_name(c)),
+        (Some(d), None) => format!("{k} {d}ND"),
+        _ => k.to_string(),
+    }
+}
+
+fn coupling_name(c: Coupling) -> &'static str {
+    match c {
+        Coupling::None => "",
+        Coupling::Lateral => "+lat",
+        Coupling::Torsion => "+tors",
+    }
+}
+
+fn frame_name(f: Frame) -> &'static str {
+    match f {
+        Frame::Inertial => "inertial",
+        Frame::Rotating => "rotating",
+    }
+}
+
+fn method_name(r: &BladedModalResult) -> String {
+    serde_json::to_value(r.method)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
+fn modal_table(r: &BladedModalResult) -> String {
+    let rows: Vec<Vec<String>> = r
+        .modes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| mode_row(i, m))
+        .collect();
+    let mut s = format!(
+        "Bladed system at {:.1} rpm ({:.2} rad/s), method: {}\n",
+        units::rad_s_to_rpm(r.speed_rad_s),
+        r.speed_rad_s,
+        method_name(r)
+    );
+    for n in &r.notes {
+        let _ = writeln!(s, "note: {n}");
+    }
+    s.push_str(&table::render(
+        &[
+            "#", "f Hz", "ω rad/s", "ζ", "log dec", "kind", "whirl", "frame", "blade %",
+        ],
+        &rows,
+    ));
+    s
+}
+
+fn mode_row(i: usize, m: &BladedMode) -> Vec<String> {
+    vec![
+        i.to_string(),
+        table::fixed(m.damped_frequency_rad_s * HZ, 3),
+        table::fixed(m.damped_frequency_rad_s, 2),
+        format!("{:.2e}", m.damping_ratio),
+        format!("{:.3e}", m.log_dec),
+        if m.rigid_body {
+            "rigid".to_string()
+        } else {
+            kind_label(m.kind, m.nodal_diameter, m.couples_with)
+        },
+        table::whirl_name(m.whirl).to_string(),
+        frame_name(m.frame).to_string(),
+        table::fixed(100.0 * m.blade_energy_fraction, 1),
+    ]
+}
+
+fn modal_csv(r: &BladedModalResult) -> String {
+    let mut s = String::from(
+        "mode,frequency_rad_s,frequency_hz,natural_frequency_rad_s,damping_ratio,log_dec,kind,nodal_diameter,couples_with,whirl,frame,blade_energy_fraction,rigid\n",
+    );
+    for (i, m) in r.modes.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{i},{},{},{},{},{},{},{},{},{},{},{},{}",
+            m.damped_frequency_rad_s,
+            m.damped_frequency_rad_s * HZ,
+            m.natural_frequency_rad_s,
+            m.damping_ratio,
+            m.log_dec,
+            table::kind_name(m.kind),
+            m.nodal_diameter.map(|d| d.to_string()).unwrap_or_default(),
+            m.couples_with
+                .map(|c| coupling_name(c).trim_start_matches('+').to_string())
+                .unwrap_or_default(),
+            table::whirl_name(m.whirl),
+            frame_name(m.frame),
+            m.blade_energy_fraction,
+            m.rigid_body
+        );
+    }
+    s
+}
+
+fn track_label(c: &BladedCampbellResult, t: usize) -> String {
+    let tr = &c.modes[t];
+    kind_label(tr.kind, tr.nodal_diameter, tr.couples_with)
+}
+
+fn campbell_table(c: &BladedCampbellResult) -> String {
+    let mut s = String::from("Bladed Campbell diagram: damped frequencies (Hz)\n");
+    for n in &c.notes {
+        let _ = writeln!(s, "note: {n}");
+    }
+    for t in 0..c.modes.len() {
+        let _ = writeln!(
+            s,
+            "  track {t}: {} ({}, {} frame, min MAC {:.3})",
+            track_label(c, t),
+            table::whirl_name(c.modes[t].whirl),
+            frame_name(c.modes[t].frame),
+            c.modes[t].min_mac
+        );
+    }
+    let mut header = vec!["rpm".to_string()];
+    header.extend((0..c.modes.len()).map(|t| format!("{t}")));
+    let rows: Vec<Vec<String>> = c
+        .speeds_rad_s
+        .iter()
+        .enumerate()
+        .map(|(i, &w)| {
+            let mut r = vec![table::fixed(units::rad_s_to_rpm(w), 0)];
+            r.extend(
+                c.modes
+                    .iter()
+                    .map(|t| table::fixed(t.damped_frequency_rad_s[i] * HZ, 2)),
+            );
+            r
+        })
+        .collect();
+    let h: Vec<&str> = header.iter().map(String::as_str).collect();
+    s.push_str(&table::render(&h, &rows));
+    s
+}
+
+fn campbell_csv(c: &BladedCampbellResult) -> String {
+    let mut s = String::from("speed_rad_s,speed_rpm");
+    for t in 0..c.modes.len() {
+        let _ = write!(s, ",track{t}_rad_s,track{t}_log_dec");
+    }
+    s.push('\n');
+    for (i, &w) in c.speeds_rad_s.iter().enumerate() {
+        let _ = write!(s, "{w},{}", units::rad_s_to_rpm(w));
+        for t in &c.modes {
+            let _ = write!(s, ",{},{}", t.damped_frequency_rad_s[i], t.log_dec[i]);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Frequencies (Hz) against speed (rpm), one line per track, with the order lines.
+fn campbell_svg(c: &BladedCampbellResult, orders: &[f64]) -> String {
+    let rpm: Vec<f64> = c
+        .speeds_rad_s
+        .iter()
+        .map(|&w| units::rad_s_to_rpm(w))
+        .collect();
+    let top = c
+        .modes
+        .iter()
+        .flat_map(|t| t.damped_frequency_rad_s.iter())
+        .fold(0.0_f64, |a, &v| a.max(v * HZ));
+    let mut chart = Chart::new(
+        "Campbell diagram (bladed rotor)",
+        "Speed (rpm)",
+        "Frequency (Hz)",
+    );
+    for (t, tr) in c.modes.iter().enumerate() {
+        let pts = rpm
+            .iter()
+            .zip(&tr.damped_frequency_rad_s)
+            .map(|(&x, &y)| (x, y * HZ))
+            .collect();
+        let mut style = Style::line(palette(t));
+        if tr.kind == ModeKind::Blade {
+            style = style.with_stroke(Stroke::Dashed);
+        }
+        chart.push(Series::new(
+            format!("{t}: {}", track_label(c, t)),
+            pts,
+            style,
+        ));
+    }
+    let (lo, hi) = (
+        rpm.first().copied().unwrap_or(0.0),
+        rpm.last().copied().unwrap_or(0.0),
+    );
+    if hi > lo {
+        for &k in orders {
+            let x_end = hi.min(top.max(1.0) * 60.0 / k);
+            if x_end <= lo {
+                continue;
+            }
+            let from = (lo, k * lo / 60.0);
+            let to = (x_end, k * x_end / 60.0);
+            let style = Style::line("#888888")
+                .with_stroke(Stroke::Dotted)
+                .with_width(1.0)
+                .in_legend(false);
+            chart.push(Series::new(format!("{k}×"), vec![from, to], style));
+            chart.label_line(from, to, format!("{k}×"), "#888888");
+        }
+    }
+    chart.with_y_range(0.0, top.max(1.0) * 1.1).to_svg()
+}

@@ -1,0 +1,310 @@
+//! `rotordyn transient`: time integration at constant speed or over a run-up, with the
+//! model's nonlinear elements; steady amplitudes, spectra, orbits, Poincaré samples, waterfall.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use rotordyn::analysis::transient::{
+    run_bladed, run_fe, summarize, Method, PostOptions, TransientOptions, TransientRun,
+};
+use rotordyn::analysis::unbalance::Unbalance;
+use rotordyn::assembly::bladed::BladedSystem;
+use rotordyn::assembly::nonlinear_build::{
+    build_lumped_nonlinear, build_model_blade_rubs, build_nonlinear,
+};
+use rotordyn::assembly::RotorSystem;
+use rotordyn::integrate::{DopriOptions, HhtOptions, SpeedProfile};
+use rotordyn::model::Model;
+use rotordyn::output::transient_out;
+use rotordyn::units;
+
+use crate::io::{out_dir, print_json};
+use crate::OutputArgs;
+
+/// Arguments of `rotordyn transient`.
+#[derive(clap::Args)]
+pub struct TransientArgs {
+    /// Model file (native or ROSS; finite-element, bladed or lumped).
+    model: PathBuf,
+    /// Constant rotor speed (rpm by default; suffixes rpm, rad/s, hz).
+    #[arg(long, conflicts_with = "run_up")]
+    speed: Option<String>,
+    /// Linear run-up (or coast-down) FROM:TO over --duration (a unit on TO alone applies to FROM).
+    #[arg(long, value_name = "FROM:TO")]
+    run_up: Option<String>,
+    /// Length of the run in seconds, e.g. 2s, 500ms or 2.
+    #[arg(long, conflicts_with = "revs")]
+    duration: Option<String>,
+    /// Length of the run in revolutions (constant speed only).
+    #[arg(long)]
+    revs: Option<f64>,
+    /// Integrator: dopri (adaptive explicit Dormand–Prince 5(4)), hht (implicit HHT-α), or
+    /// auto: hht for bladed and lumped models (stiff blade modes), dopri otherwise.
+    #[arg(long, default_value = "auto")]
+    method: String,
+    /// Relative tolerance of the step-size control.
+    #[arg(long, default_value_t = 1e-6)]
+    rtol: f64,
+    /// Absolute tolerance on displacements, m (velocities get 1000 × this per second).
+    #[arg(long, default_value_t = 1e-9)]
+    atol: f64,
+    /// Fixed integration step (seconds, e.g. 1e-5 or 10us): no error control.
+    #[arg(long, conflicts_with = "steps")]
+    dt: Option<String>,
+    /// Fixed number of integration steps over the run (step = duration / N).
+    #[arg(long)]
+    steps: Option<usize>,
+    /// HHT-α numerical dissipation α ∈ [−1/3, 0].
+    #[arg(long, default_value_t = -0.05, allow_negative_numbers = true)]
+    alpha: f64,
+    /// Unbalance NODE:MAGNITUDE_KGM[:PHASE_DEG] (repeatable; phase from x toward y).
+    #[arg(long = "unbalance", value_name = "NODE:KGM:DEG")]
+    unbalances: Vec<String>,
+    /// Gravity along −y (9.80665 m/s²); the run starts from the static equilibrium.
+    #[arg(long)]
+    gravity: bool,
+    /// Nodes to record, comma separated (default: the unbalance nodes, else all; lumped
+    /// models: stations 1, 2, 3).
+    #[arg(long, value_delimiter = ',')]
+    nodes: Vec<usize>,
+    /// Revolutions discarded before the steady window (default: half the run at constant
+    /// speed, none for a run-up).
+    #[arg(long)]
+    discard_revs: Option<f64>,
+    /// Output samples per revolution at the top speed.
+    #[arg(long, default_value_t = 64)]
+    samples_per_rev: usize,
+    /// Also write the time histories as a compact binary file (time_histories.bin).
+    #[arg(long)]
+    binary: bool,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+/// Parses a duration in seconds: `2`, `2s`, `500ms`, `10us`.
+fn parse_seconds(text: &str, arg: &str) -> Result<f64> {
+    let t = text.trim().to_ascii_lowercase();
+    let (num, scale) = if let Some(n) = t.strip_suffix("ms") {
+        (n, 1e-3)
+    } else if let Some(n) = t.strip_suffix("us") {
+        (n, 1e-6)
+    } else if let Some(n) = t.strip_suffix('s') {
+        (n, 1.0)
+    } else {
+        (t.as_str(), 1.0)
+    };
+    match num.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v * scale),
+        _ => bail!("{arg} '{text}': expected a positive time in seconds, e.g. 2s, 500ms or 1e-5"),
+    }
+}
+
+/// Parses NODE:MAGNITUDE_KGM[:PHASE_DEG].
+fn parse_unbalance(text: &str) -> Result<Unbalance> {
+    let p: Vec<&str> = text.split(':').collect();
+    if !(2..=3).contains(&p.len()) {
+        bail!("--unbalance '{text}': expected NODE:MAGNITUDE_KGM:PHASE_DEG, e.g. 2:1e-4:0");
+    }
+    let node =
+        p[0].trim().parse().ok().with_context(|| {
+            format!("--unbalance '{text}': NODE '{}' is not a node number", p[0])
+        })?;
+    let num = |s: &str, what: &str| -> Result<f64> {
+        match s.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => bail!("--unbalance '{text}': {what} '{s}' is not a finite number"),
+        }
+    };
+    let magnitude_kg_m = num(p[1], "MAGNITUDE_KGM")?;
+    if magnitude_kg_m < 0.0 {
+        bail!("--unbalance '{text}': MAGNITUDE_KGM must be ≥ 0 (kg·m)");
+    }
+    let phase_deg = match p.get(2) {
+        Some(s) => num(s, "PHASE_DEG")?,
+        None => 0.0,
+    };
+    Ok(Unbalance {
+        node,
+        magnitude_kg_m,
+        phase_deg,
+    })
+}
+
+/// Speed profile and duration from the arguments.
+fn profile(a: &TransientArgs) -> Result<(SpeedProfile, f64)> {
+    match (&a.speed, &a.run_up) {
+        (Some(s), None) => {
+            let w = units::parse_speed(s).context("--speed")?;
+            if w <= 0.0 {
+                bail!("--speed '{s}': the rotor must turn (speed > 0)");
+            }
+            let duration = match (&a.duration, a.revs) {
+                (Some(d), None) => parse_seconds(d, "--duration")?,
+                (None, Some(n)) if n.is_finite() && n > 0.0 => n * 2.0 * std::f64::consts::PI / w,
+                (None, Some(n)) => bail!("--revs {n}: must be a positive number of revolutions"),
+                _ => bail!("give the length of the run: --duration SECONDS or --revs N"),
+            };
+            Ok((SpeedProfile::Constant(w), duration))
+        }
+        (None, Some(r)) => {
+            let Some((f, t)) = r.split_once(':') else {
+                bail!("--run-up '{r}': expected FROM:TO, e.g. 1000:6000rpm");
+            };
+            let range = units::parse_speed_range(&format!("{f}:{t}:2"));
+            let (from, to) = match range {
+                Ok(v) => (v[0], v[1]),
+                // A coast-down has TO below FROM: parse the ends on their own.
+                Err(_) => (
+                    units::parse_speed(f).context("--run-up FROM")?,
+                    units::parse_speed(t).context("--run-up TO")?,
+                ),
+            };
+            if a.revs.is_some() {
+                bail!("--revs needs a constant --speed; give --duration for a run-up");
+            }
+            let Some(d) = &a.duration else {
+                bail!("--run-up needs --duration SECONDS");
+            };
+            let duration = parse_seconds(d, "--duration")?;
+            if from == to {
+                bail!("--run-up '{r}': FROM and TO are equal; use --speed for a constant speed");
+            }
+            Ok((SpeedProfile::Linear { from, to, duration }, duration))
+        }
+        (None, None) => bail!("give --speed SPEED or --run-up FROM:TO"),
+        (Some(_), Some(_)) => bail!("--speed and --run-up exclude each other"),
+    }
+}
+
+fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
+    for (name, v) in [("--rtol", a.rtol), ("--atol", a.atol)] {
+        if !(v.is_finite() && v > 0.0) {
+            bail!("{name} {v}: must be a finite number > 0");
+        }
+    }
+    let fixed = match (&a.dt, a.steps) {
+        (Some(d), _) => Some(parse_seconds(d, "--dt")?),
+        (None, Some(0)) => bail!("--steps 0: need at least one step"),
+        (None, Some(n)) => Some(duration / n as f64),
+        (None, None) => None,
+    };
+    let name = match a.method.to_ascii_lowercase().as_str() {
+        "auto" if bladed => "hht".to_string(),
+        "auto" => "dopri".to_string(),
+        other => other.to_string(),
+    };
+    match name.as_str() {
+        "dopri" | "dopri5" | "rk45" => Ok(Method::Dopri(DopriOptions {
+            rtol: a.rtol,
+            atol: a.atol,
+            atol_v: 1e3 * a.atol,
+            fixed_step: fixed,
+            ..Default::default()
+        })),
+        "hht" | "hht-alpha" => {
+            if !(-1.0 / 3.0..=0.0).contains(&a.alpha) {
+                bail!("--alpha {}: HHT-α needs α in [−1/3, 0]", a.alpha);
+            }
+            Ok(Method::Hht(HhtOptions {
+                alpha: a.alpha,
+                rtol: a.rtol,
+                atol: a.atol,
+                atol_v: 1e3 * a.atol,
+                fixed_step: fixed,
+                ..Default::default()
+            }))
+        }
+        other => bail!("--method '{other}': expected auto, dopri or hht"),
+    }
+}
+
+/// A progress bar over the simulated time on a terminal (hidden otherwise).
+fn bar() -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if std::io::stderr().is_terminal() {
+        let b = indicatif::ProgressBar::new(1000);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {percent}% of the run {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
+
+fn simulate(model: &Model, opts: &TransientOptions) -> Result<TransientRun> {
+    let bar = bar();
+    let mut tick = |f: f64| bar.set_position((1000.0 * f).round() as u64);
+    let run = if let Some(l) = model.lumped.as_ref().filter(|_| model.shaft.is_empty()) {
+        let bsys = BladedSystem::from_lumped(l)?;
+        let nl = build_lumped_nonlinear(model, &bsys)?;
+        run_bladed(bsys, None, nl, opts, &mut tick)?
+    } else {
+        let sys = RotorSystem::assemble(model)?;
+        let mut nl = build_nonlinear(model, &sys)?;
+        if model.blades.is_empty() {
+            run_fe(&sys, nl, opts, &mut tick)?
+        } else {
+            if opts.gravity {
+                bail!("--gravity is not available for blade rows on a finite-element rotor yet");
+            }
+            let bsys = BladedSystem::from_model(model, &sys, opts.speed.speed(0.0))?;
+            nl.extend(build_model_blade_rubs(model, &bsys)?);
+            run_bladed(bsys, Some(&sys), nl, opts, &mut tick)?
+        }
+    };
+    bar.finish_and_clear();
+    Ok(run)
+}
+
+/// Runs the subcommand.
+pub fn run(a: &TransientArgs) -> Result<()> {
+    let (speed, duration) = profile(a)?;
+    let model = Model::from_file(&a.model)?;
+    let method = method(
+        a,
+        duration,
+        model.lumped.is_some() || !model.blades.is_empty(),
+    )?;
+    let unbalances = a
+        .unbalances
+        .iter()
+        .map(|u| parse_unbalance(u))
+        .collect::<Result<Vec<_>>>()?;
+    let discard = match (a.discard_revs, speed) {
+        (Some(d), _) if !(d.is_finite() && d >= 0.0) => {
+            bail!("--discard-revs {d}: must be a number ≥ 0")
+        }
+        (Some(d), _) => d,
+        (None, SpeedProfile::Constant(w)) => 0.5 * duration * w / (2.0 * std::f64::consts::PI),
+        (None, _) => 0.0,
+    };
+    let opts = TransientOptions {
+        speed,
+        duration,
+        method,
+        samples_per_rev: a.samples_per_rev,
+        unbalances,
+        gravity: a.gravity,
+        nodes: a.nodes.clone(),
+    };
+    let run = simulate(&model, &opts)?;
+    let post = summarize(
+        &run,
+        &PostOptions {
+            discard_revs: discard,
+            ..Default::default()
+        },
+    )?;
+    if a.output.json {
+        print_json(&post.summary)?;
+    } else {
+        print!("{}", transient_out::transient_table(&post.summary));
+    }
+    if let Some(dir) = &a.output.out {
+        out_dir(dir)?;
+        transient_out::write_transient(dir, &run, &post, a.binary)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,62 @@
+//! Campbell diagrams (50 speeds) of bladed rotors: the lumped brsb example (Coleman, 4
+//! blades) and a 24-blade stage on disk 2 of the Friswell 5.9.1 rotor (Coleman, FE rotor
+//! rebuilt at each speed). Results: docs/benchmarks.md.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use rotordyn::analysis::bladed_campbell::{
+    bladed_campbell, bladed_campbell_with, BladedCampbellOptions,
+};
+use rotordyn::assembly::bladed::BladedSystem;
+use rotordyn::assembly::RotorSystem;
+use rotordyn::elements::blade::{BladeGeometry, Direction};
+use rotordyn::model::blades::{BladeRow, BladeSet};
+use rotordyn::model::examples;
+
+/// Friswell 5.9.1 (6 elements) with 24 in-plane steel blades (4 elements each) on disk 2.
+fn friswell_24() -> rotordyn::model::Model {
+    let mut model = examples::friswell_5_9_1(6);
+    let disk = &model.disks[1];
+    let n = 24;
+    model.blades.push(BladeSet {
+        node: disk.node,
+        row: BladeRow {
+            tag: "24 blades".into(),
+            angles: (0..n)
+                .map(|i| std::f64::consts::TAU * i as f64 / n as f64)
+                .collect(),
+            geometry: BladeGeometry::uniform(0.1, 0.175, 0.01, 0.03, 2.11e11, 8.12e10, 7810.0, 4),
+            direction: Direction::InPlane,
+            alpha: 0.0,
+            beta: 1e-5,
+            e_factors: vec![1.0; n],
+            mass_factors: vec![1.0; n],
+        },
+    });
+    model
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("bladed");
+    g.sample_size(10);
+    let brsb = examples::brsb();
+    let sys = BladedSystem::from_lumped(brsb.lumped.as_ref().unwrap()).unwrap();
+    let speeds = rotordyn::units::linspace(0.0, rotordyn::units::rpm_to_rad_s(6000.0), 50);
+    let opts = BladedCampbellOptions {
+        n_modes: 8,
+        ..Default::default()
+    };
+    g.bench_function("brsb campbell 50 speeds", |b| {
+        b.iter(|| bladed_campbell(&sys, &speeds, &opts).unwrap())
+    });
+    let model = friswell_24();
+    let rotor = RotorSystem::assemble(&model).unwrap();
+    let build = |s: f64| BladedSystem::from_model(&model, &rotor, s);
+    let speeds = rotordyn::units::linspace(0.0, rotordyn::units::rpm_to_rad_s(10000.0), 50);
+    g.bench_function("friswell + 24 blades campbell 50 speeds", |b| {
+        b.iter(|| bladed_campbell_with(&build, &speeds, &opts, &|| {}).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

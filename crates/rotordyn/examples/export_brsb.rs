@@ -1,0 +1,269 @@
+//! The seed paper's lumped blade–rotor–bearing model (`examples::brsb()`) with two
+//! squeeze-film dampers (stations 1 and 3) and blade-tip/casing rub on every blade, for the
+//! scipy comparison `bench/scipy/bench_brsb.py`:
+//! writes the constant pieces (rotor m, c, g, k, blade matrices, coupling vectors,
+//! eccentricities, SFD and rub parameters), check values (M, C, K, f at one instant, element
+//! forces at a few states), and rotordyn's own timings and end states (DOPRI5 and HHT-α at
+//! each tolerance, and a DOPRI5 reference at rtol 1e-11) to a JSON file.
+//!
+//! `cargo run --release -p rotordyn --example export_brsb -- --out /tmp/brsb.json
+//!  [--revs 50] [--speed 1000] [--repeat 3] [--rtols 1e-6,1e-8] [--hht-rtols 1e-9,1e-10]`
+
+use rotordyn::assembly::bladed::BladedSystem;
+use rotordyn::elements::blade_rub::{BladeRub, BladeRubParams, BladeTip};
+use rotordyn::elements::contact::{Penalty, DEFAULT_DAMPING_DEPTH};
+use rotordyn::elements::nonlinear::{evaluate_owned, NlInput, NonlinearElement};
+use rotordyn::elements::rub::{Friction, DEFAULT_V_EPS};
+use rotordyn::elements::sfd::{Sfd, SfdParams};
+use rotordyn::integrate::bladed::BladedTransient;
+use rotordyn::integrate::{dopri5, hht, DopriOptions, HhtOptions, OutputSpec, SpeedProfile};
+use rotordyn::integrate::{SecondOrderSystem, TransientResult};
+use serde_json::{json, Value};
+use std::time::Instant;
+
+fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1))
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+fn mat(m: &faer::Mat<f64>) -> Value {
+    json!((0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<_>>())
+        .collect::<Vec<_>>())
+}
+
+fn sfd_params() -> SfdParams {
+    // Aero-engine-sized damper: R 50 mm, L 20 mm, c 0.2 mm, oil 0.01 Pa·s, π-film, housing
+    // contact 1e8 N/m; the lumped model's bearing springs kb1, kb3 act as centring springs.
+    SfdParams::new(0.05, 0.02, 2e-4, 0.01, 1e8)
+}
+
+fn rub_params() -> BladeRubParams {
+    BladeRubParams {
+        clearance: 2e-5,
+        contact: Penalty {
+            stiffness: 2e6,
+            damping: 0.0,
+            depth: DEFAULT_DAMPING_DEPTH,
+        },
+        friction: 0.1,
+        model: Friction::Smooth,
+        v_eps: DEFAULT_V_EPS,
+        // Casing centre 15 µm below the rotor axis: local rub at the bottom (gravity sag).
+        offset: [0.0, -1.5e-5],
+        ovality: 0.0,
+        ovality_angle: 0.0,
+    }
+}
+
+fn elements(sys: &BladedSystem, tip_radius: f64) -> Vec<Box<dyn NonlinearElement>> {
+    let mut nl: Vec<Box<dyn NonlinearElement>> = vec![
+        Box::new(Sfd::new("sfd 1", [0, 1], None, sfd_params())),
+        Box::new(Sfd::new("sfd 3", [5, 6], None, sfd_params())),
+    ];
+    let st = &sys.stages[0];
+    for (b, bl) in st.blades.iter().enumerate() {
+        let tip = BladeTip {
+            dofs: [st.x, st.y, st.phi, sys.blade_offset(0, b) + bl.n() - 2],
+            hub_angle: st.angles[b],
+            tip_radius,
+            in_plane: true,
+        };
+        nl.push(Box::new(BladeRub::new(
+            &format!("rub blade {}", b + 1),
+            tip,
+            rub_params(),
+        )));
+    }
+    nl
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let out_path: String = arg(&args, "--out", "/tmp/brsb.json".to_string());
+    let revs: f64 = arg(&args, "--revs", 50.0);
+    let speed: f64 = arg(&args, "--speed", 1000.0);
+    let repeat: usize = arg(&args, "--repeat", 3);
+    let rtols: Vec<f64> = arg(&args, "--rtols", "1e-6,1e-8".to_string())
+        .split(',')
+        .map(|s| s.parse().expect("rtol"))
+        .collect();
+    let model = rotordyn::model::examples::brsb();
+    let lumped = model.lumped.as_ref().expect("lumped");
+    let row = lumped.blades.as_ref().expect("blades");
+    let tip_radius = row.geometry.root_radius + row.geometry.length;
+    let sys = BladedSystem::from_lumped(lumped).expect("bladed system");
+    let n = sys.n();
+    let nr = sys.n_rotor();
+    let duration = revs * std::f64::consts::TAU / speed;
+
+    // Constant pieces.
+    let stages: Vec<Value> = sys
+        .stages
+        .iter()
+        .enumerate()
+        .map(|(si, st)| {
+            json!({
+                "x": st.x, "y": st.y, "phi": st.phi, "angles": st.angles,
+                "in_plane": st.direction == rotordyn::elements::blade::Direction::InPlane,
+                "blades": st.blades.iter().enumerate().map(|(bi, bl)| json!({
+                    "offset": sys.blade_offset(si, bi),
+                    "m": mat(&bl.m), "k": mat(&bl.k), "kg": mat(&bl.kg), "ms": mat(&bl.ms),
+                    "c": mat(&bl.c), "p_n": bl.p_n, "p_rn": bl.p_rn, "mass": bl.mass,
+                    "s1": bl.s1, "s2": bl.s2,
+                })).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let ecc: Vec<Value> = sys
+        .eccentricities
+        .iter()
+        .map(|e| json!({"x": e.x, "y": e.y, "phi": e.phi, "me": e.me, "me2": e.me2, "phase": e.phase}))
+        .collect();
+    let sp = sfd_params();
+    let rp = rub_params();
+    let nl = elements(&sys, tip_radius);
+
+    // Check values: matrices and forcing at one instant; element forces at a few states.
+    let (a0, w0, al0) = (0.7, speed, 30.0);
+    let pm = sys.periodic_matrices(a0, w0, al0);
+    let f0 = sys.forcing(a0, w0, al0);
+    let states: Vec<(Vec<f64>, Vec<f64>)> = (0..4)
+        .map(|k| {
+            let s = k as f64;
+            let q: Vec<f64> = (0..n)
+                .map(|i| 4e-5 * ((1.3 * i as f64 + 0.7 * s).sin() + 0.4 * s.cos()))
+                .collect();
+            let v: Vec<f64> = (0..n)
+                .map(|i| 2e-2 * (0.9 * i as f64 - 0.3 * s).cos())
+                .collect();
+            (q, v)
+        })
+        .collect();
+    let mut checks = Vec::new();
+    for (k, (q, v)) in states.iter().enumerate() {
+        let mut forces = Vec::new();
+        for el in &nl {
+            let d = el.dofs();
+            let lq: Vec<f64> = d.iter().map(|&i| q[i]).collect();
+            let lv: Vec<f64> = d.iter().map(|&i| v[i]).collect();
+            let inp = NlInput {
+                t: 0.0,
+                angle: 0.3 + k as f64,
+                speed,
+                q: &lq,
+                v: &lv,
+            };
+            let (f, _, _) = evaluate_owned(el.as_ref(), &inp);
+            forces.push(json!({"label": el.label(), "dofs": d, "f": f}));
+        }
+        checks.push(
+            json!({"angle": 0.3 + k as f64, "speed": speed, "q": q, "v": v, "forces": forces}),
+        );
+    }
+
+    // rotordyn runs: start at rest at the origin (gravity and unbalance switch on at t = 0).
+    let out = OutputSpec::uniform(0.0, duration, 1);
+    let zero = vec![0.0; n];
+    let make = || {
+        BladedTransient::new(
+            BladedSystem::from_lumped(lumped).unwrap(),
+            SpeedProfile::Constant(speed),
+            elements(&sys, tip_radius),
+        )
+        .expect("transient")
+    };
+    let timed = |reps: usize, f: &dyn Fn(&mut BladedTransient) -> TransientResult| {
+        let mut best = f64::INFINITY;
+        let mut last = None;
+        for _ in 0..reps {
+            let mut s = make();
+            let t = Instant::now();
+            let r = f(&mut s);
+            best = best.min(t.elapsed().as_secs_f64());
+            last = Some(r);
+            if best > 5.0 {
+                break; // long runs: one repetition (run-to-run noise is small against 5 s)
+            }
+        }
+        let r = last.unwrap();
+        let k = r.len() - 1;
+        json!({"best_s": best, "steps": r.stats.steps, "rejected": r.stats.rejected,
+               "evaluations": r.stats.evaluations, "q_end": r.q_row(k), "v_end": r.v_row(k)})
+    };
+    let dop = |rtol: f64| DopriOptions {
+        rtol,
+        atol: rtol * 1e-3,
+        atol_v: rtol,
+        ..Default::default()
+    };
+    let reference = timed(1, &|s| {
+        dopri5(s, 0.0, &zero, &zero, &out, &dop(1e-11)).expect("reference")
+    });
+    let mut runs = Vec::new();
+    for &rtol in &rtols {
+        let mut r = timed(repeat, &|s| {
+            dopri5(s, 0.0, &zero, &zero, &out, &dop(rtol)).expect("dopri5")
+        });
+        r["method"] = "DOPRI5".into();
+        r["rtol"] = rtol.into();
+        runs.push(r);
+        let ho = HhtOptions {
+            alpha: -0.05,
+            rtol,
+            atol: rtol * 1e-3,
+            atol_v: rtol,
+            ..Default::default()
+        };
+        let mut r = timed(repeat, &|s| {
+            hht(s, 0.0, &zero, &zero, &out, &ho).expect("hht")
+        });
+        r["method"] = "HHT-α (α = −0.05)".into();
+        r["rtol"] = rtol.into();
+        runs.push(r);
+    }
+    // Extra HHT-α-only tolerances (tighter, to match the accuracy of the explicit runs).
+    let hht_rtols: Vec<f64> = arg(&args, "--hht-rtols", String::new())
+        .split(',')
+        .filter_map(|s| s.parse().ok())
+        .collect();
+    for &rtol in &hht_rtols {
+        let ho = HhtOptions {
+            alpha: -0.05,
+            rtol,
+            atol: rtol * 1e-3,
+            atol_v: rtol,
+            ..Default::default()
+        };
+        let mut r = timed(repeat, &|s| {
+            hht(s, 0.0, &zero, &zero, &out, &ho).expect("hht")
+        });
+        r["method"] = "HHT-α (α = −0.05)".into();
+        r["rtol"] = rtol.into();
+        runs.push(r);
+    }
+    let js = json!({
+        "n": n, "n_rotor": nr, "speed_rad_s": speed, "revs": revs, "duration_s": duration,
+        "rotor": {"m": mat(&sys.m), "c": mat(&sys.c), "g": mat(&sys.g), "k": mat(&sys.k),
+                  "rotor_force": sys.rotor_force, "torsion": sys.torsion, "gravity": sys.gravity},
+        "stages": stages, "eccentricities": ecc,
+        "sfd": {"dofs": [[0, 1], [5, 6]], "radius": sp.radius, "length": sp.length,
+                "clearance": sp.clearance, "viscosity": sp.viscosity, "film": "pi",
+                "eps_max": sp.eps_max, "k_contact": sp.contact.stiffness,
+                "c_contact": sp.contact.damping, "depth": sp.contact.depth},
+        "blade_rub": {"clearance": rp.clearance, "k": rp.contact.stiffness, "c": rp.contact.damping,
+                      "depth": rp.contact.depth, "friction": rp.friction, "v_eps": rp.v_eps,
+                      "offset": rp.offset, "tip_radius": tip_radius,
+                      "dofs": nl[2..].iter().map(|e| e.dofs().to_vec()).collect::<Vec<_>>(),
+                      "hub_angles": sys.stages[0].angles},
+        "check_instant": {"angle": a0, "speed": w0, "accel": al0, "M": mat(&pm.m), "C": mat(&pm.c),
+                          "K": mat(&pm.k), "f": f0},
+        "check_states": checks,
+        "rotordyn": {"reference": reference, "runs": runs, "dim": make().dim()},
+    });
+    std::fs::write(&out_path, js.to_string()).expect("write");
+    eprintln!("wrote {out_path}");
+}

@@ -1,0 +1,378 @@
+//! Transient response: integrates a finite-element rotor (with its nonlinear elements) or a
+//! bladed system at constant speed or over a run-up, records the lateral motion of chosen
+//! nodes at uniform output times (a whole number of samples per revolution) and
+//! post-processes it ([`summarize`]): steady amplitudes, dominant frequencies and orders,
+//! once-per-revolution samples, spectra and, for run-ups, a waterfall.
+
+mod post;
+
+pub use post::{
+    summarize, AxisSummary, ChannelSignals, ChannelSummary, Dominant, PostOptions, TransientPost,
+    TransientSummary,
+};
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::analysis::unbalance::Unbalance;
+use crate::assembly::bladed::BladedSystem;
+use crate::assembly::{Dof, RotorSystem};
+use crate::elements::nonlinear::NonlinearElement;
+use crate::error::{Error, Result};
+use crate::integrate::bladed::{BladedTransient, LUMPED_PAIRS};
+use crate::integrate::{
+    dopri5, hht, DopriOptions, FeOptions, FeTransient, HhtOptions, OutputSpec, SecondOrderSystem,
+    SpeedProfile, Stats, TransientResult,
+};
+
+/// Integrator of a transient run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    /// Adaptive explicit Dormand–Prince 5(4).
+    Dopri(DopriOptions),
+    /// Implicit HHT-α with Newton iterations.
+    Hht(HhtOptions),
+}
+
+impl Method {
+    /// Short name, `dopri5` or `hht-alpha`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Dopri(_) => "dopri5",
+            Method::Hht(_) => "hht-alpha",
+        }
+    }
+}
+
+/// Options of a transient run.
+#[derive(Debug, Clone)]
+pub struct TransientOptions {
+    /// Rotor speed Ω(t).
+    pub speed: SpeedProfile,
+    /// Length of the run, s.
+    pub duration: f64,
+    /// Integrator and its tolerances.
+    pub method: Method,
+    /// Output samples per revolution at the highest speed of the run (≥ 8).
+    pub samples_per_rev: usize,
+    /// Unbalances (finite-element rotors; a lumped model carries its disk eccentricity).
+    pub unbalances: Vec<Unbalance>,
+    /// Gravity along −y (the run starts from the static equilibrium).
+    pub gravity: bool,
+    /// Nodes whose x, y motion is recorded (empty: the unbalance nodes, else every node).
+    pub nodes: Vec<usize>,
+}
+
+impl Default for TransientOptions {
+    fn default() -> Self {
+        TransientOptions {
+            speed: SpeedProfile::Constant(0.0),
+            duration: 0.0,
+            method: Method::Dopri(DopriOptions::default()),
+            samples_per_rev: 64,
+            unbalances: vec![],
+            gravity: false,
+            nodes: vec![],
+        }
+    }
+}
+
+/// A recorded pair of lateral coordinates (one orbit).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Channel {
+    /// Name, e.g. `node 2`.
+    pub label: String,
+    /// Node of a finite-element rotor (station number 1–3 of a lumped model).
+    pub node: usize,
+    /// Column of x in the recorded result.
+    pub x: usize,
+    /// Column of y.
+    pub y: usize,
+}
+
+/// Time histories of one run.
+#[derive(Debug, Clone)]
+pub struct TransientRun {
+    /// States of the recorded coordinates at the output times.
+    pub result: TransientResult,
+    /// The recorded orbits.
+    pub channels: Vec<Channel>,
+    /// Rotor speed at each output time, rad/s.
+    pub speed_rad_s: Vec<f64>,
+    /// The speed profile.
+    pub profile: SpeedProfile,
+    /// Number of coordinates of the integrated system.
+    pub n_dofs: usize,
+    /// Labels of the nonlinear elements that acted.
+    pub nonlinear: Vec<String>,
+    /// Wall-clock time of the integration, s.
+    pub elapsed_s: f64,
+}
+
+/// Uniform output times: `samples_per_rev` per revolution at the highest speed, ending at or
+/// just before `duration` (a whole number of revolutions at constant speed when it is one).
+pub fn output_times(
+    speed: &SpeedProfile,
+    duration: f64,
+    samples_per_rev: usize,
+) -> Result<Vec<f64>> {
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(Error::Argument(format!(
+            "transient: duration {duration} s must be a finite number > 0"
+        )));
+    }
+    if samples_per_rev < 8 {
+        return Err(Error::Argument(format!(
+            "transient: {samples_per_rev} samples per revolution: need at least 8"
+        )));
+    }
+    let top = speed.speed(0.0).max(speed.speed(duration));
+    if !(top.is_finite() && top > 0.0) {
+        return Err(Error::Argument(
+            "transient: the rotor speed must be > 0 at some time of the run".into(),
+        ));
+    }
+    let h = 2.0 * std::f64::consts::PI / (top * samples_per_rev as f64);
+    // 1e-9 keeps a duration of exactly N revolutions at N × samples_per_rev intervals.
+    let n = (duration / h * (1.0 + 1e-9)).floor() as usize;
+    if n < 8 {
+        return Err(Error::Argument(format!(
+            "transient: duration {duration} s is shorter than 8 output samples ({h:.3e} s each)"
+        )));
+    }
+    if n > 50_000_000 {
+        return Err(Error::Argument(format!(
+            "transient: {n} output samples are too many; shorten the run or lower the samples per revolution"
+        )));
+    }
+    Ok((0..=n).map(|k| k as f64 * h).collect())
+}
+
+/// Runs a finite-element rotor `sys` with its nonlinear elements `nl`; `progress` receives
+/// the fraction of the run done.
+pub fn run_fe(
+    sys: &RotorSystem,
+    nl: Vec<Box<dyn NonlinearElement>>,
+    opts: &TransientOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<TransientRun> {
+    let times = output_times(&opts.speed, opts.duration, opts.samples_per_rev)?;
+    let labels: Vec<String> = nl.iter().map(|e| e.label().to_string()).collect();
+    let fo = FeOptions {
+        speed: opts.speed,
+        unbalances: opts.unbalances.clone(),
+        gravity: opts
+            .gravity
+            .then_some([0.0, -crate::analysis::static_load::STANDARD_GRAVITY]),
+        harmonics: vec![],
+    };
+    let mut fe = FeTransient::new(sys, &fo, nl)?;
+    let mut nodes = opts.nodes.clone();
+    if nodes.is_empty() {
+        nodes = opts.unbalances.iter().map(|u| u.node).collect();
+        nodes.dedup();
+    }
+    if nodes.is_empty() {
+        nodes = (0..sys.dofs.n_shaft_nodes()).collect();
+    }
+    let mut record = vec![];
+    let mut channels = vec![];
+    for &node in &nodes {
+        match (fe.index_of(node, Dof::X), fe.index_of(node, Dof::Y)) {
+            (Some(x), Some(y)) => {
+                channels.push(Channel {
+                    label: format!("node {node}"),
+                    node,
+                    x: record.len(),
+                    y: record.len() + 1,
+                });
+                record.extend([x, y]);
+            }
+            _ => {
+                return Err(Error::Argument(format!(
+                    "transient: node {node} has no lateral (x, y) DOFs (the rotor has shaft nodes 0..{})",
+                    sys.dofs.n_shaft_nodes().saturating_sub(1)
+                )))
+            }
+        }
+    }
+    let n = fe.dim();
+    let v0 = vec![0.0; n];
+    let q0 = if opts.gravity {
+        fe.static_equilibrium(0.0, &v0)?
+    } else {
+        v0.clone()
+    };
+    finish(
+        &mut fe, &q0, &v0, times, record, channels, labels, opts, progress,
+    )
+}
+
+/// Runs a bladed system (the paper's lumped model or blade rows on a finite-element rotor);
+/// `nodes` of [`TransientOptions`] are lumped stations 1–3, or shaft nodes of `fe` when given.
+pub fn run_bladed(
+    bsys: BladedSystem,
+    fe: Option<&RotorSystem>,
+    nl: Vec<Box<dyn NonlinearElement>>,
+    opts: &TransientOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<TransientRun> {
+    if !opts.unbalances.is_empty() {
+        return Err(Error::Argument(
+            "transient: unbalances of a bladed model come from its disk eccentricity; \
+             --unbalance applies to finite-element rotors only"
+                .into(),
+        ));
+    }
+    let times = output_times(&opts.speed, opts.duration, opts.samples_per_rev)?;
+    let labels: Vec<String> = nl.iter().map(|e| e.label().to_string()).collect();
+    let mut record = vec![];
+    let mut channels = vec![];
+    match fe {
+        None => {
+            let nodes = if opts.nodes.is_empty() {
+                vec![1, 2, 3]
+            } else {
+                opts.nodes.clone()
+            };
+            for node in nodes {
+                let Some(&(x, y)) = node.checked_sub(1).and_then(|i| LUMPED_PAIRS.get(i)) else {
+                    return Err(Error::Argument(format!(
+                        "transient: station {node} does not exist; the lumped model has stations 1 (bearing 1), 2 (disk), 3 (bearing 3)"
+                    )));
+                };
+                let name = [
+                    "station 1 (bearing)",
+                    "station 2 (disk)",
+                    "station 3 (bearing)",
+                ];
+                channels.push(Channel {
+                    label: name[node - 1].into(),
+                    node,
+                    x: record.len(),
+                    y: record.len() + 1,
+                });
+                record.extend([x, y]);
+            }
+        }
+        Some(sys) => {
+            let nodes = if opts.nodes.is_empty() {
+                (0..sys.dofs.n_shaft_nodes()).collect()
+            } else {
+                opts.nodes.clone()
+            };
+            for node in nodes {
+                let (Some(x), Some(y)) = (sys.dofs.get(node, Dof::X), sys.dofs.get(node, Dof::Y))
+                else {
+                    return Err(Error::Argument(format!(
+                        "transient: node {node} has no lateral (x, y) DOFs"
+                    )));
+                };
+                channels.push(Channel {
+                    label: format!("node {node}"),
+                    node,
+                    x: record.len(),
+                    y: record.len() + 1,
+                });
+                record.extend([x, y]);
+            }
+        }
+    }
+    let mut bt = BladedTransient::new(bsys, opts.speed, nl)?;
+    let n = bt.dim();
+    let z = vec![0.0; n];
+    finish(
+        &mut bt, &z, &z, times, record, channels, labels, opts, progress,
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn finish<S: SecondOrderSystem>(
+    sys: &mut S,
+    q0: &[f64],
+    v0: &[f64],
+    times: Vec<f64>,
+    record: Vec<usize>,
+    channels: Vec<Channel>,
+    nonlinear: Vec<String>,
+    opts: &TransientOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<TransientRun> {
+    let start = Instant::now();
+    let mut result = integrate_chunked(sys, q0, v0, &times, record, &opts.method, progress)?;
+    let profile = opts.speed;
+    result.set_angles(|t| profile.angle(t));
+    Ok(TransientRun {
+        speed_rad_s: result.times.iter().map(|&t| profile.speed(t)).collect(),
+        result,
+        channels,
+        profile,
+        n_dofs: sys.dim(),
+        nonlinear,
+        elapsed_s: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// Integrates in up to 50 chunks of output times (restarting the integrator from the last
+/// full state), calling `progress` after each, and keeps the `record` columns.
+pub fn integrate_chunked<S: SecondOrderSystem + ?Sized>(
+    sys: &mut S,
+    q0: &[f64],
+    v0: &[f64],
+    times: &[f64],
+    record: Vec<usize>,
+    method: &Method,
+    progress: &mut dyn FnMut(f64),
+) -> Result<TransientResult> {
+    let n = sys.dim();
+    if let Some(&bad) = record.iter().find(|&&d| d >= n) {
+        return Err(Error::Argument(format!(
+            "transient: recorded coordinate {bad} does not exist (system has {n})"
+        )));
+    }
+    let t_end = *times
+        .last()
+        .ok_or_else(|| Error::Argument("transient: no output times".into()))?;
+    // Each chunk records every coordinate (its last row restarts the next chunk): at most
+    // 2e6 values per chunk.
+    let per = times.len().div_ceil(50).min((2_000_000 / n.max(1)).max(1));
+    let mut out = TransientResult::new(method.name(), sys, record.clone(), times.len());
+    let mut stats = Stats {
+        h_min_used: f64::INFINITY,
+        ..Default::default()
+    };
+    let (mut t, mut q, mut v) = (times[0], q0.to_vec(), v0.to_vec());
+    for chunk in times.chunks(per) {
+        let spec = OutputSpec {
+            times: chunk.to_vec(),
+            dofs: None,
+        };
+        let r = match method {
+            Method::Dopri(o) => dopri5(sys, t, &q, &v, &spec, o)?,
+            Method::Hht(o) => hht(sys, t, &q, &v, &spec, o)?,
+        };
+        for k in 0..r.len() {
+            out.push_full(r.times[k], r.q_row(k), r.v_row(k));
+        }
+        let last = r.len() - 1;
+        t = r.times[last];
+        q.copy_from_slice(r.q_row(last));
+        v.copy_from_slice(r.v_row(last));
+        let s = r.stats;
+        stats.steps += s.steps;
+        stats.rejected += s.rejected;
+        stats.evaluations += s.evaluations;
+        stats.newton_iterations += s.newton_iterations;
+        stats.factorizations += s.factorizations;
+        stats.newton_failures += s.newton_failures;
+        stats.h_min_used = stats.h_min_used.min(s.h_min_used);
+        stats.h_max_used = stats.h_max_used.max(s.h_max_used);
+        progress(if t_end > 0.0 { t / t_end } else { 1.0 });
+    }
+    if stats.steps == 0 {
+        stats.h_min_used = 0.0;
+    }
+    out.stats = stats;
+    Ok(out)
+}

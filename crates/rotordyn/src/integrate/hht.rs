@@ -1,0 +1,461 @@
+//! HHT-α (Hilber–Hughes–Taylor) implicit integration with modified Newton iterations on the
+//! system's analytic tangent, local-error step control and cubic Hermite dense output.
+//!
+//! Per step (t → t + h) the unknown is the new acceleration a₁; Newmark's relations give
+//! q₁ = q + h v + h²((½ − β) a + β a₁), v₁ = v + h((1 − γ) a + γ a₁), and a₁ solves the
+//! equilibrium at the α-point: r(t + (1+α)h, (1+α) q₁ − α q, (1+α) v₁ − α v, a₁) = 0, with
+//! α ∈ [−1/3, 0], β = (1 − α)²/4, γ = ½ − α. For a linear system this is exactly the
+//! original HHT-α scheme. Details and the error estimate: docs/theory/time-integration.md.
+
+use super::result::{check_state, OutputSpec, Stats, TransientResult};
+use super::SecondOrderSystem;
+use crate::error::{Error, Result};
+
+/// Options of [`hht`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HhtOptions {
+    /// Numerical dissipation parameter α ∈ [−1/3, 0] (0: trapezoidal rule, no dissipation).
+    pub alpha: f64,
+    /// Relative tolerance of the local error estimate.
+    pub rtol: f64,
+    /// Absolute tolerance on displacements (m or rad).
+    pub atol: f64,
+    /// Absolute tolerance on velocities (m/s or rad/s), used by the Newton stopping test.
+    pub atol_v: f64,
+    /// First step, s (`None`: 1/1000 of the run, at most `h_max`).
+    pub h0: Option<f64>,
+    /// Smallest step before the run is declared diverged, s.
+    pub h_min: f64,
+    /// Largest step, s.
+    pub h_max: f64,
+    /// Most steps (accepted + rejected).
+    pub max_steps: usize,
+    /// Blow-up limit on |q_i| (m or rad).
+    pub q_limit: f64,
+    /// Fixed step, s: no error control (a Newton failure still halves that step).
+    pub fixed_step: Option<f64>,
+    /// Newton iterations allowed per attempt.
+    pub newton_max_iter: usize,
+    /// Newton stopping test: scaled correction (in units of the tolerances) below this.
+    pub newton_tol: f64,
+}
+
+impl Default for HhtOptions {
+    fn default() -> Self {
+        HhtOptions {
+            alpha: -0.05,
+            rtol: 1e-6,
+            atol: 1e-9,
+            atol_v: 1e-6,
+            h0: None,
+            h_min: 1e-14,
+            h_max: f64::INFINITY,
+            max_steps: 10_000_000,
+            q_limit: 1.0,
+            fixed_step: None,
+            newton_max_iter: 8,
+            newton_tol: 1e-3,
+        }
+    }
+}
+
+fn check_options(o: &HhtOptions) -> Result<()> {
+    let pos = |name: &str, v: f64| -> Result<()> {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(Error::Argument(format!(
+                "hht: {name} = {v}: must be a finite number > 0"
+            )))
+        }
+    };
+    if !(-1.0 / 3.0 - 1e-12..=0.0).contains(&o.alpha) {
+        return Err(Error::Argument(format!(
+            "hht: alpha = {}: must lie in [−1/3, 0]",
+            o.alpha
+        )));
+    }
+    pos("rtol", o.rtol)?;
+    pos("atol", o.atol)?;
+    pos("atol_v", o.atol_v)?;
+    pos("h_min", o.h_min)?;
+    pos("q_limit", o.q_limit)?;
+    pos("newton_tol", o.newton_tol)?;
+    if !(o.h_max > 0.0) {
+        return Err(Error::Argument(format!(
+            "hht: h_max = {}: must be > 0",
+            o.h_max
+        )));
+    }
+    if let Some(h) = o.h0 {
+        pos("h0", h)?;
+    }
+    if let Some(h) = o.fixed_step {
+        pos("fixed_step", h)?;
+    }
+    if o.newton_max_iter == 0 {
+        return Err(Error::Argument("hht: newton_max_iter must be ≥ 1".into()));
+    }
+    Ok(())
+}
+
+/// Work buffers of one run.
+struct Work {
+    q1: Vec<f64>,
+    v1: Vec<f64>,
+    a1: Vec<f64>,
+    qa: Vec<f64>,
+    va: Vec<f64>,
+    qp: Vec<f64>,
+    vp: Vec<f64>,
+    r: Vec<f64>,
+}
+
+/// Outcome of the Newton iterations of one step.
+enum Newton {
+    Converged,
+    /// Failed; index of the coordinate with the largest last correction.
+    Failed(usize),
+}
+
+/// Integrates `sys` from `t0`, state (`q0`, `v0`), to the last output time with HHT-α,
+/// sampling a cubic Hermite interpolant at `out.times`.
+///
+/// Errors: bad options or initial state ([`Error::Argument`]), blow-up, NaN or step-size
+/// collapse ([`Error::Diverged`] naming time and coordinate), too many steps
+/// ([`Error::Numerical`]), and any error of the system.
+pub fn hht<S: SecondOrderSystem + ?Sized>(
+    sys: &mut S,
+    t0: f64,
+    q0: &[f64],
+    v0: &[f64],
+    out: &OutputSpec,
+    opts: &HhtOptions,
+) -> Result<TransientResult> {
+    check_options(opts)?;
+    let n = sys.dim();
+    if q0.len() != n || v0.len() != n {
+        return Err(Error::Argument(format!(
+            "hht: initial state has {} displacements and {} velocities, the system has {n} coordinates",
+            q0.len(),
+            v0.len()
+        )));
+    }
+    if !t0.is_finite() {
+        return Err(Error::Argument(format!(
+            "hht: start time {t0} is not finite"
+        )));
+    }
+    let dofs = out.check(t0, n)?;
+    let mut res = TransientResult::new("hht-alpha", sys, dofs, out.times.len());
+    let mut stats = Stats::new();
+    check_state(sys, t0, q0, v0, opts.q_limit)?;
+    let t_end = *out.times.last().expect("checked non-empty");
+    let mut next_out = 0;
+    while next_out < out.times.len() && out.times[next_out] <= t0 {
+        res.push_full(t0, q0, v0);
+        next_out += 1;
+    }
+    if next_out == out.times.len() {
+        res.stats = stats;
+        return Ok(res);
+    }
+
+    let al = opts.alpha;
+    let beta = 0.25 * (1.0 - al) * (1.0 - al);
+    let gamma = 0.5 - al;
+    let (mut q, mut v) = (q0.to_vec(), v0.to_vec());
+    let mut a = vec![0.0; n];
+    sys.acceleration(t0, &q, &v, &mut a)?;
+    stats.evaluations += 1;
+    let z = || vec![0.0; n];
+    let mut w = Work {
+        q1: z(),
+        v1: z(),
+        a1: z(),
+        qa: z(),
+        va: z(),
+        qp: z(),
+        vp: z(),
+        r: z(),
+    };
+    let (mut qo, mut vo) = (z(), z());
+    let mut h = match (opts.fixed_step, opts.h0) {
+        (Some(h), _) | (None, Some(h)) => h,
+        (None, None) => (t_end - t0) / 1000.0,
+    }
+    .min(opts.h_max);
+    let h_nominal = h;
+    let mut factored_h = f64::NAN;
+    let mut t = t0;
+    let mut last_rejected = false;
+
+    while t < t_end {
+        if stats.steps + stats.rejected >= opts.max_steps {
+            return Err(Error::Numerical(format!(
+                "hht: {} steps reached at t = {t:.6e} s before the end time {t_end} s",
+                opts.max_steps
+            )));
+        }
+        // Last step when at most h (plus round-off of the accumulated time) remains.
+        let last = t_end - t <= h * (1.0 + 1e-6);
+        if last {
+            h = t_end - t;
+        }
+        let ta = t + (1.0 + al) * h;
+        // Newmark predictor with a₁ = a.
+        for i in 0..n {
+            w.qp[i] = q[i] + h * v[i] + h * h * (0.5 - beta) * a[i];
+            w.vp[i] = v[i] + h * (1.0 - gamma) * a[i];
+            w.a1[i] = a[i];
+        }
+        let set = |w: &mut Work, q: &[f64], v: &[f64]| {
+            for i in 0..n {
+                w.q1[i] = w.qp[i] + beta * h * h * w.a1[i];
+                w.v1[i] = w.vp[i] + gamma * h * w.a1[i];
+                w.qa[i] = (1.0 + al) * w.q1[i] - al * q[i];
+                w.va[i] = (1.0 + al) * w.v1[i] - al * v[i];
+            }
+        };
+        set(&mut w, &q, &v);
+        let (cv, cq) = ((1.0 + al) * gamma * h, (1.0 + al) * beta * h * h);
+        let mut fresh = false;
+        if factored_h != h {
+            sys.factor_newton(ta, &w.qa, &w.va, &w.a1, 1.0, cv, cq)?;
+            stats.factorizations += 1;
+            factored_h = h;
+            fresh = true;
+        }
+        let mut outcome = Newton::Failed(0);
+        'attempts: for _attempt in 0..2 {
+            let mut prev = f64::INFINITY;
+            for _it in 0..opts.newton_max_iter {
+                sys.residual(ta, &w.qa, &w.va, &w.a1, &mut w.r)?;
+                stats.evaluations += 1;
+                for ri in w.r.iter_mut() {
+                    *ri = -*ri;
+                }
+                sys.solve_newton(&mut w.r)?;
+                stats.newton_iterations += 1;
+                let mut s = 0.0;
+                let mut worst = (0usize, 0.0f64);
+                for i in 0..n {
+                    let d = w.r[i];
+                    w.a1[i] += d;
+                    let eq = beta * h * h * d / (opts.atol + opts.rtol * w.q1[i].abs());
+                    let ev = gamma * h * d / (opts.atol_v + opts.rtol * w.v1[i].abs());
+                    let e = eq * eq + ev * ev;
+                    s += e;
+                    if !(e <= worst.1) {
+                        worst = (i, e);
+                    }
+                }
+                set(&mut w, &q, &v);
+                let corr = (s / (2 * n).max(1) as f64).sqrt();
+                if !corr.is_finite() {
+                    outcome = Newton::Failed(worst.0);
+                    break 'attempts;
+                }
+                if corr <= opts.newton_tol {
+                    outcome = Newton::Converged;
+                    break 'attempts;
+                }
+                let theta = corr / prev;
+                prev = corr;
+                outcome = Newton::Failed(worst.0);
+                // Slow convergence with an old matrix: refactor at the current iterate.
+                if theta > 0.5 && !fresh {
+                    break;
+                }
+                if theta >= 1.0 {
+                    break 'attempts;
+                }
+            }
+            if fresh {
+                break;
+            }
+            sys.factor_newton(ta, &w.qa, &w.va, &w.a1, 1.0, cv, cq)?;
+            stats.factorizations += 1;
+            factored_h = h;
+            fresh = true;
+        }
+        if let Newton::Failed(i) = outcome {
+            stats.rejected += 1;
+            stats.newton_failures += 1;
+            h *= 0.5;
+            last_rejected = true;
+            if h < opts.h_min {
+                return Err(Error::Diverged {
+                    time: t,
+                    dof: sys.dof_name(i),
+                    value: q[i],
+                    reason: format!(
+                        "Newton iterations fail even with step {h:.3e} s < h_min = {:.3e} s",
+                        opts.h_min
+                    ),
+                });
+            }
+            continue;
+        }
+        // Local error estimate (β − 1/6) h² (a₁ − a) on the displacements.
+        let err = if opts.fixed_step.is_some() {
+            0.0
+        } else {
+            let c = (beta - 1.0 / 6.0).abs().max(1.0 / 12.0) * h * h;
+            let mut s = 0.0;
+            for i in 0..n {
+                let sc = opts.atol + opts.rtol * q[i].abs().max(w.q1[i].abs());
+                let e = c * (w.a1[i] - a[i]) / sc;
+                s += e * e;
+            }
+            (s / n.max(1) as f64).sqrt()
+        };
+        if !err.is_finite() || err > 1.0 {
+            stats.rejected += 1;
+            let fac = if err.is_finite() {
+                (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 0.9)
+            } else {
+                0.2
+            };
+            h *= fac;
+            last_rejected = true;
+            if h < opts.h_min {
+                return Err(Error::Diverged {
+                    time: t,
+                    dof: sys.dof_name(0),
+                    value: q[0],
+                    reason: format!(
+                        "step size {h:.3e} s fell below h_min = {:.3e} s",
+                        opts.h_min
+                    ),
+                });
+            }
+            continue;
+        }
+        let t_new = if last { t_end } else { t + h };
+        check_state(sys, t_new, &w.q1, &w.v1, opts.q_limit)?;
+        // Cubic Hermite dense output: q from (q, v), v from (v, a) at both ends.
+        while next_out < out.times.len() && out.times[next_out] <= t_new {
+            let to = out.times[next_out];
+            let th = ((to - t) / h).clamp(0.0, 1.0);
+            let (h00, h10) = (
+                1.0 + th * th * (2.0 * th - 3.0),
+                th * (1.0 - th) * (1.0 - th),
+            );
+            let (h01, h11) = (th * th * (3.0 - 2.0 * th), th * th * (th - 1.0));
+            for i in 0..n {
+                qo[i] = h00 * q[i] + h10 * h * v[i] + h01 * w.q1[i] + h11 * h * w.v1[i];
+                vo[i] = h00 * v[i] + h10 * h * a[i] + h01 * w.v1[i] + h11 * h * w.a1[i];
+            }
+            res.push_full(to, &qo, &vo);
+            next_out += 1;
+        }
+        stats.accept(h);
+        std::mem::swap(&mut q, &mut w.q1);
+        std::mem::swap(&mut v, &mut w.v1);
+        std::mem::swap(&mut a, &mut w.a1);
+        t = t_new;
+        h = if opts.fixed_step.is_some() {
+            h_nominal
+        } else {
+            let fac = if err > 0.0 {
+                (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 2.0)
+            } else {
+                2.0
+            };
+            // Keep the factorisation when the change would be small (modified Newton).
+            let fac = if (0.9..=1.2).contains(&fac) { 1.0 } else { fac };
+            let fac = if last_rejected { fac.min(1.0) } else { fac };
+            (h * fac).min(opts.h_max)
+        };
+        last_rejected = false;
+    }
+    res.stats = stats;
+    Ok(res)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// m ẍ + k x = 0 with m = 2, k = 8 (ω = 2): x = cos 2t.
+    struct Osc {
+        s: f64,
+    }
+    impl SecondOrderSystem for Osc {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn acceleration(&mut self, _t: f64, q: &[f64], _v: &[f64], a: &mut [f64]) -> Result<()> {
+            a[0] = -4.0 * q[0];
+            Ok(())
+        }
+        fn residual(
+            &mut self,
+            _t: f64,
+            q: &[f64],
+            _v: &[f64],
+            a: &[f64],
+            r: &mut [f64],
+        ) -> Result<()> {
+            r[0] = 2.0 * a[0] + 8.0 * q[0];
+            Ok(())
+        }
+        fn factor_newton(
+            &mut self,
+            _: f64,
+            _: &[f64],
+            _: &[f64],
+            _: &[f64],
+            ca: f64,
+            _cv: f64,
+            cq: f64,
+        ) -> Result<()> {
+            self.s = 2.0 * ca + 8.0 * cq;
+            Ok(())
+        }
+        fn solve_newton(&mut self, b: &mut [f64]) -> Result<()> {
+            b[0] /= self.s;
+            Ok(())
+        }
+        fn dof_name(&self, _i: usize) -> String {
+            "x".into()
+        }
+    }
+
+    #[test]
+    fn adaptive_run_meets_the_tolerance() {
+        let out = OutputSpec::uniform(0.0, 10.0, 200);
+        let o = HhtOptions {
+            alpha: -0.1,
+            rtol: 1e-7,
+            atol: 1e-9,
+            ..Default::default()
+        };
+        let r = hht(&mut Osc { s: 0.0 }, 0.0, &[1.0], &[0.0], &out, &o).unwrap();
+        let err = r
+            .times
+            .iter()
+            .zip(&r.q)
+            .map(|(t, q)| (q - (2.0 * t).cos()).abs())
+            .fold(0.0, f64::max);
+        // The control bounds the local error per step by ~rtol·|q| = 1e-7; on this
+        // non-expansive problem the global error is at most the sum of the local errors.
+        let bound = (r.stats.steps as f64) * 1e-7;
+        assert!(err < bound, "error {err} vs bound {bound}, {:?}", r.stats);
+        // …and not far below it: the control does not waste steps (error within 20× of it).
+        assert!(err > bound / 20.0, "error {err} vs bound {bound}");
+        // The linear system converges in the first Newton iteration's check (≤ 2 per step).
+        assert!(r.stats.newton_iterations <= 3 * (r.stats.steps + r.stats.rejected));
+    }
+
+    #[test]
+    fn alpha_out_of_range_is_rejected() {
+        let out = OutputSpec::uniform(0.0, 1.0, 10);
+        let o = HhtOptions {
+            alpha: 0.2,
+            ..Default::default()
+        };
+        assert!(hht(&mut Osc { s: 0.0 }, 0.0, &[1.0], &[0.0], &out, &o).is_err());
+    }
+}
