@@ -5,7 +5,7 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::{self, CampbellOptions, ModalOptions, UcsOptions};
 use rotordyn::assembly::RotorSystem;
-use rotordyn::model::examples;
+use rotordyn::model::{examples, Model};
 use rotordyn::output::{csv_out, plots, table};
 use rotordyn::units;
 
@@ -58,6 +58,29 @@ pub fn example(name: &str, output: Option<&Path>) -> Result<()> {
 
 /// Validates a model and prints its summary.
 pub fn check(path: &Path, json: bool) -> Result<()> {
+    let model = Model::from_file(path)?;
+    if let Some(l) = model.lumped.as_ref().filter(|_| model.shaft.is_empty()) {
+        let bsys = rotordyn::assembly::bladed::BladedSystem::from_lumped(l)?;
+        let nl = rotordyn::assembly::nonlinear_build::build_lumped_nonlinear(&model, &bsys)?;
+        let summary = serde_json::json!({
+            "name": model.name,
+            "form": "lumped blade-rotor-bearing model",
+            "rotor_coordinates": bsys.n_rotor(),
+            "blades": bsys.stages.iter().map(|s| s.blades.len()).sum::<usize>(),
+            "dofs": bsys.n(),
+            "nonlinear_elements": nl.iter().map(|e| e.label().to_string()).collect::<Vec<_>>(),
+            "total_mass_kg": l.m1 + l.m2 + l.m3
+                + bsys.stages.iter().flat_map(|s| &s.blades).map(|b| b.mass).sum::<f64>(),
+        });
+        if json {
+            return print_json(&summary);
+        }
+        println!("{}: valid", path.display());
+        for (k, v) in summary.as_object().into_iter().flatten() {
+            println!("  {k:20} {v}");
+        }
+        return Ok(());
+    }
     let (model, sys) = load(path)?;
     let summary = serde_json::json!({
         "name": model.name,

@@ -618,7 +618,11 @@ fn blade_rubs_on_every_blade_of_the_lumped_model() {
         "friction = 0.15\ncasing_x = 2e-4\ntag = \"casing\"",
         1,
     );
-    assert_ne!(text, examples::BRSB_TOML, "the example's [[blade_rub]] table changed");
+    assert_ne!(
+        text,
+        examples::BRSB_TOML,
+        "the example's [[blade_rub]] table changed"
+    );
     let model = Model::from_toml_str(&text, "brsb+rub.toml").unwrap();
     let l = model.lumped.as_ref().unwrap();
     let Ok(sys) = BladedSystem::from_lumped(l) else {
