@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::bladed_modal::{
     bladed_modal, BladedMethod, BladedModalOptions, BladedModalResult, BladedMode, Coupling, Frame,
 };
-use super::campbell::mac;
+use super::campbell::{greedy_assign, mac, majority};
 use super::modal::{ModeKind, Whirl};
 use crate::assembly::bladed::BladedSystem;
 use crate::error::{Error, Result};
@@ -168,7 +168,7 @@ pub fn bladed_campbell_with(
 
 /// Assigns candidates to tracks by descending MAC, ties broken by frequency closeness.
 fn assign(prev: &[&BladedMode], cands: &[&BladedMode]) -> Vec<(usize, f64)> {
-    let mut pairs = Vec::with_capacity(prev.len() * cands.len());
+    let mut pairs: Vec<(f64, f64, usize, usize)> = Vec::with_capacity(prev.len() * cands.len());
     for (t, p) in prev.iter().enumerate() {
         for (c, q) in cands.iter().enumerate() {
             let m = if p.shape.len() == q.shape.len() {
@@ -185,26 +185,5 @@ fn assign(prev: &[&BladedMode], cands: &[&BladedMode]) -> Vec<(usize, f64)> {
             pairs.push((m - 0.5 * df.min(1.0) + 0.02 * same, m, t, c));
         }
     }
-    pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let mut out = vec![(usize::MAX, 0.0); prev.len()];
-    let mut used = vec![false; cands.len()];
-    for (_, m, t, c) in pairs {
-        if out[t].0 == usize::MAX && !used[c] {
-            out[t] = (c, m);
-            used[c] = true;
-        }
-    }
-    out
-}
-
-fn majority<T: Copy + PartialEq>(items: impl Iterator<Item = T>, fallback: T) -> T {
-    let v: Vec<T> = items.collect();
-    let mut best = (fallback, 0);
-    for &x in &v {
-        let c = v.iter().filter(|&&y| y == x).count();
-        if c > best.1 {
-            best = (x, c);
-        }
-    }
-    best.0
+    greedy_assign(pairs, prev.len(), cands.len())
 }

@@ -97,7 +97,7 @@ pub fn mac(a: &[c64], b: &[c64]) -> f64 {
 
 /// Assigns candidates to tracks by descending MAC (ties broken by frequency closeness).
 fn assign(prev: &[&Mode], cands: &[&Mode]) -> Vec<(usize, f64)> {
-    let mut pairs = Vec::with_capacity(prev.len() * cands.len());
+    let mut pairs: Vec<(f64, f64, usize, usize)> = Vec::with_capacity(prev.len() * cands.len());
     for (t, p) in prev.iter().enumerate() {
         for (c, q) in cands.iter().enumerate() {
             let m = mac(&p.shape, &q.shape);
@@ -106,9 +106,19 @@ fn assign(prev: &[&Mode], cands: &[&Mode]) -> Vec<(usize, f64)> {
             pairs.push((m - 0.05 * df.min(1.0), m, t, c));
         }
     }
+    greedy_assign(pairs, prev.len(), cands.len())
+}
+
+/// Best-first matching of tracks to candidates from scored pairs (score, MAC, track,
+/// candidate): each track gets (candidate, MAC), or `usize::MAX` when none is left.
+pub(crate) fn greedy_assign(
+    mut pairs: Vec<(f64, f64, usize, usize)>,
+    n_tracks: usize,
+    n_cands: usize,
+) -> Vec<(usize, f64)> {
     pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let mut out = vec![(usize::MAX, 0.0); prev.len()];
-    let mut used = vec![false; cands.len()];
+    let mut out = vec![(usize::MAX, 0.0); n_tracks];
+    let mut used = vec![false; n_cands];
     for (_, m, t, c) in pairs {
         if out[t].0 == usize::MAX && !used[c] {
             out[t] = (c, m);
@@ -118,7 +128,8 @@ fn assign(prev: &[&Mode], cands: &[&Mode]) -> Vec<(usize, f64)> {
     out
 }
 
-fn majority<T: Copy + PartialEq>(items: impl Iterator<Item = T>, fallback: T) -> T {
+/// The most frequent item (the first of a tie), or `fallback` for none.
+pub(crate) fn majority<T: Copy + PartialEq>(items: impl Iterator<Item = T>, fallback: T) -> T {
     let v: Vec<T> = items.collect();
     let mut best = (fallback, 0);
     for &x in &v {

@@ -518,14 +518,26 @@ impl FeTransient {
         self.add_external(t, f);
         self.eval_nonlinear(t, q, v, Some(f));
         let (n, ku, ld) = (self.n, self.ku, self.ld());
+        // Column by column over the band; equal-length slices let the loops vectorise.
         for j in 0..n {
             let (qj, vj) = (q[j], v[j]);
             let i0 = j.saturating_sub(ku);
-            let i1 = (j + self.kl).min(n - 1);
-            let base = j * ld + ku - j;
-            for i in i0..=i1 {
-                let p = base + i;
-                f[i] -= (self.k0[p] + wd * self.kacc[p]) * qj + (self.c0[p] + w * self.g[p]) * vj;
+            let len = (j + self.kl).min(n - 1) + 1 - i0;
+            let p0 = j * ld + ku + i0 - j;
+            let fs = &mut f[i0..i0 + len];
+            let (k0, c0, g) = (
+                &self.k0[p0..p0 + len],
+                &self.c0[p0..p0 + len],
+                &self.g[p0..p0 + len],
+            );
+            for (((fi, k), c), gg) in fs.iter_mut().zip(k0).zip(c0).zip(g) {
+                *fi -= k * qj + (c + w * gg) * vj;
+            }
+            if wd != 0.0 {
+                let ka = &self.kacc[p0..p0 + len];
+                for (fi, k) in f[i0..i0 + len].iter_mut().zip(ka) {
+                    *fi -= wd * k * qj;
+                }
             }
         }
         for s in &self.bearings {
@@ -541,10 +553,10 @@ impl FeTransient {
         for j in 0..n {
             let xj = x[j];
             let i0 = j.saturating_sub(ku);
-            let i1 = (j + self.kl).min(n - 1);
-            let base = j * ld + ku - j;
-            for i in i0..=i1 {
-                y[i] += self.m[base + i] * xj;
+            let len = (j + self.kl).min(n - 1) + 1 - i0;
+            let p0 = j * ld + ku + i0 - j;
+            for (yi, m) in y[i0..i0 + len].iter_mut().zip(&self.m[p0..p0 + len]) {
+                *yi += m * xj;
             }
         }
     }
