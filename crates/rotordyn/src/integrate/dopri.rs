@@ -4,7 +4,7 @@
 //! Step control, initial step and dense output follow Hairer, Nørsett & Wanner, *Solving
 //! Ordinary Differential Equations I* (2nd ed., §II.4–II.6); see docs/theory/time-integration.md.
 
-use super::result::{check_state, OutputSpec, Stats, TransientResult};
+use super::result::{check_initial, check_state, OutputSpec, Stats, TransientResult};
 use super::SecondOrderSystem;
 use crate::error::{Error, Result};
 
@@ -195,18 +195,7 @@ pub fn dopri5<S: SecondOrderSystem + ?Sized>(
 ) -> Result<TransientResult> {
     check_options(opts)?;
     let n = sys.dim();
-    if q0.len() != n || v0.len() != n {
-        return Err(Error::Argument(format!(
-            "dopri5: initial state has {} displacements and {} velocities, the system has {n} coordinates",
-            q0.len(),
-            v0.len()
-        )));
-    }
-    if !t0.is_finite() {
-        return Err(Error::Argument(format!(
-            "dopri5: start time {t0} is not finite"
-        )));
-    }
+    check_initial("dopri5", n, t0, q0, v0)?;
     let dofs = out.check(t0, n)?;
     let mut res = TransientResult::new("dopri5", sys, dofs, out.times.len());
     let mut stats = Stats::new();

@@ -7,7 +7,7 @@
 //! α ∈ [−1/3, 0], β = (1 − α)²/4, γ = ½ − α. For a linear system this is exactly the
 //! original HHT-α scheme. Details and the error estimate: docs/theory/time-integration.md.
 
-use super::result::{check_state, OutputSpec, Stats, TransientResult};
+use super::result::{check_initial, check_state, OutputSpec, Stats, TransientResult};
 use super::SecondOrderSystem;
 use crate::error::{Error, Result};
 
@@ -134,18 +134,7 @@ pub fn hht<S: SecondOrderSystem + ?Sized>(
 ) -> Result<TransientResult> {
     check_options(opts)?;
     let n = sys.dim();
-    if q0.len() != n || v0.len() != n {
-        return Err(Error::Argument(format!(
-            "hht: initial state has {} displacements and {} velocities, the system has {n} coordinates",
-            q0.len(),
-            v0.len()
-        )));
-    }
-    if !t0.is_finite() {
-        return Err(Error::Argument(format!(
-            "hht: start time {t0} is not finite"
-        )));
-    }
+    check_initial("hht", n, t0, q0, v0)?;
     let dofs = out.check(t0, n)?;
     let mut res = TransientResult::new("hht-alpha", sys, dofs, out.times.len());
     let mut stats = Stats::new();

@@ -244,3 +244,20 @@ pub(crate) fn check_state(
     }
     Ok(())
 }
+
+/// Checks an initial state for `method`: `n` displacements and velocities, a finite start time.
+pub(crate) fn check_initial(method: &str, n: usize, t0: f64, q0: &[f64], v0: &[f64]) -> Result<()> {
+    if q0.len() != n || v0.len() != n {
+        return Err(Error::Argument(format!(
+            "{method}: initial state has {} displacements and {} velocities, the system has {n} coordinates",
+            q0.len(),
+            v0.len()
+        )));
+    }
+    if !t0.is_finite() {
+        return Err(Error::Argument(format!(
+            "{method}: start time {t0} is not finite"
+        )));
+    }
+    Ok(())
+}
