@@ -4,7 +4,9 @@
 //! Step control, initial step and dense output follow Hairer, Nørsett & Wanner, *Solving
 //! Ordinary Differential Equations I* (2nd ed., §II.4–II.6); see docs/theory/time-integration.md.
 
-use super::result::{check_initial, check_state, OutputSpec, Stats, TransientResult};
+use super::result::{
+    check_initial, check_state, check_step_limits, OutputSpec, Stats, StepLimits, TransientResult,
+};
 use super::SecondOrderSystem;
 use crate::error::{Error, Result};
 
@@ -112,33 +114,19 @@ struct Work {
 }
 
 fn check_options(o: &DopriOptions) -> Result<()> {
-    let pos = |name: &str, v: f64| -> Result<()> {
-        if v.is_finite() && v > 0.0 {
-            Ok(())
-        } else {
-            Err(Error::Argument(format!(
-                "dopri5: {name} = {v}: must be a finite number > 0"
-            )))
-        }
-    };
-    pos("rtol", o.rtol)?;
-    pos("atol", o.atol)?;
-    pos("atol_v", o.atol_v)?;
-    pos("h_min", o.h_min)?;
-    pos("q_limit", o.q_limit)?;
-    if !(o.h_max > 0.0) {
-        return Err(Error::Argument(format!(
-            "dopri5: h_max = {}: must be > 0",
-            o.h_max
-        )));
-    }
-    if let Some(h) = o.h0 {
-        pos("h0", h)?;
-    }
-    if let Some(h) = o.fixed_step {
-        pos("fixed_step", h)?;
-    }
-    Ok(())
+    check_step_limits(
+        "dopri5",
+        &StepLimits {
+            rtol: o.rtol,
+            atol: o.atol,
+            atol_v: o.atol_v,
+            h0: o.h0,
+            h_min: o.h_min,
+            h_max: o.h_max,
+            q_limit: o.q_limit,
+            fixed_step: o.fixed_step,
+        },
+    )
 }
 
 /// ẏ = [v, a(t, q, v)] at `y` into `k`.

@@ -7,7 +7,10 @@
 //! α ∈ [−1/3, 0], β = (1 − α)²/4, γ = ½ − α. For a linear system this is exactly the
 //! original HHT-α scheme. Details and the error estimate: docs/theory/time-integration.md.
 
-use super::result::{check_initial, check_state, OutputSpec, Stats, TransientResult};
+use super::result::{
+    check_initial, check_state, check_step_limits, positive, OutputSpec, Stats, StepLimits,
+    TransientResult,
+};
 use super::SecondOrderSystem;
 use crate::error::{Error, Result};
 
@@ -60,39 +63,26 @@ impl Default for HhtOptions {
 }
 
 fn check_options(o: &HhtOptions) -> Result<()> {
-    let pos = |name: &str, v: f64| -> Result<()> {
-        if v.is_finite() && v > 0.0 {
-            Ok(())
-        } else {
-            Err(Error::Argument(format!(
-                "hht: {name} = {v}: must be a finite number > 0"
-            )))
-        }
-    };
     if !(-1.0 / 3.0 - 1e-12..=0.0).contains(&o.alpha) {
         return Err(Error::Argument(format!(
             "hht: alpha = {}: must lie in [−1/3, 0]",
             o.alpha
         )));
     }
-    pos("rtol", o.rtol)?;
-    pos("atol", o.atol)?;
-    pos("atol_v", o.atol_v)?;
-    pos("h_min", o.h_min)?;
-    pos("q_limit", o.q_limit)?;
-    pos("newton_tol", o.newton_tol)?;
-    if !(o.h_max > 0.0) {
-        return Err(Error::Argument(format!(
-            "hht: h_max = {}: must be > 0",
-            o.h_max
-        )));
-    }
-    if let Some(h) = o.h0 {
-        pos("h0", h)?;
-    }
-    if let Some(h) = o.fixed_step {
-        pos("fixed_step", h)?;
-    }
+    check_step_limits(
+        "hht",
+        &StepLimits {
+            rtol: o.rtol,
+            atol: o.atol,
+            atol_v: o.atol_v,
+            h0: o.h0,
+            h_min: o.h_min,
+            h_max: o.h_max,
+            q_limit: o.q_limit,
+            fixed_step: o.fixed_step,
+        },
+    )?;
+    positive("hht", "newton_tol", o.newton_tol)?;
     if o.newton_max_iter == 0 {
         return Err(Error::Argument("hht: newton_max_iter must be ≥ 1".into()));
     }

@@ -261,3 +261,51 @@ pub(crate) fn check_initial(method: &str, n: usize, t0: f64, q0: &[f64], v0: &[f
     }
     Ok(())
 }
+
+/// Step-control settings both integrators share, checked by [`check_step_limits`].
+pub(crate) struct StepLimits {
+    pub rtol: f64,
+    pub atol: f64,
+    pub atol_v: f64,
+    pub h0: Option<f64>,
+    pub h_min: f64,
+    pub h_max: f64,
+    pub q_limit: f64,
+    pub fixed_step: Option<f64>,
+}
+
+/// `Ok` when `v` is finite and > 0, else an argument error naming `method` and `name`.
+pub(crate) fn positive(method: &str, name: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::Argument(format!(
+            "{method}: {name} = {v}: must be a finite number > 0"
+        )))
+    }
+}
+
+/// Checks the shared step-control settings of `method`.
+pub(crate) fn check_step_limits(method: &str, s: &StepLimits) -> Result<()> {
+    for (name, v) in [
+        ("rtol", s.rtol),
+        ("atol", s.atol),
+        ("atol_v", s.atol_v),
+        ("h_min", s.h_min),
+        ("q_limit", s.q_limit),
+    ] {
+        positive(method, name, v)?;
+    }
+    if !(s.h_max > 0.0) {
+        return Err(Error::Argument(format!(
+            "{method}: h_max = {}: must be > 0",
+            s.h_max
+        )));
+    }
+    for (name, v) in [("h0", s.h0), ("fixed_step", s.fixed_step)] {
+        if let Some(h) = v {
+            positive(method, name, h)?;
+        }
+    }
+    Ok(())
+}
