@@ -202,23 +202,7 @@ fn fan_svg(f: &BladeFanResult) -> String {
         rpm.first().copied().unwrap_or(0.0),
         rpm.last().copied().unwrap_or(0.0),
     );
-    if hi > lo {
-        for k in 1..=4 {
-            let k = k as f64;
-            // An engine order k line f = kΩ/2π, clipped to the frequency range shown.
-            let x_end = hi.min(top.max(1.0) * 60.0 / k);
-            if x_end <= lo {
-                continue;
-            }
-            let from = (lo, k * lo / 60.0);
-            let to = (x_end, k * x_end / 60.0);
-            let style = Style::line("#888888")
-                .with_stroke(Stroke::Dashed)
-                .with_width(1.0)
-                .in_legend(false);
-            c.push(Series::new(format!("{k}×"), vec![from, to], style));
-            c.label_line(from, to, format!("{k}×"), "#888888");
-        }
-    }
+    // Engine orders 1–4 (f = kΩ/2π), clipped to the frequency range shown.
+    c.order_lines((lo, hi), top, &[1.0, 2.0, 3.0, 4.0], Stroke::Dashed);
     c.with_y_range(bottom * 1.1, top.max(1.0) * 1.1).to_svg()
 }

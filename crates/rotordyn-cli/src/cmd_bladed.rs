@@ -305,21 +305,6 @@ fn campbell_svg(c: &BladedCampbellResult, orders: &[f64]) -> String {
         rpm.first().copied().unwrap_or(0.0),
         rpm.last().copied().unwrap_or(0.0),
     );
-    if hi > lo {
-        for &k in orders {
-            let x_end = hi.min(top.max(1.0) * 60.0 / k);
-            if x_end <= lo {
-                continue;
-            }
-            let from = (lo, k * lo / 60.0);
-            let to = (x_end, k * x_end / 60.0);
-            let style = Style::line("#888888")
-                .with_stroke(Stroke::Dotted)
-                .with_width(1.0)
-                .in_legend(false);
-            chart.push(Series::new(format!("{k}×"), vec![from, to], style));
-            chart.label_line(from, to, format!("{k}×"), "#888888");
-        }
-    }
+    chart.order_lines((lo, hi), top, orders, Stroke::Dotted);
     chart.with_y_range(0.0, top.max(1.0) * 1.1).to_svg()
 }

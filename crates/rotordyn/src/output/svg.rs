@@ -484,6 +484,35 @@ impl Chart {
         self
     }
 
+    /// Engine-order lines f = k·rpm/60 (Hz against rpm) for each order k over the speeds
+    /// `lo`–`hi`, clipped at frequency `top`, grey in `stroke`, each labelled `k×`.
+    pub fn order_lines(
+        &mut self,
+        (lo, hi): (f64, f64),
+        top: f64,
+        orders: &[f64],
+        stroke: Stroke,
+    ) -> &mut Chart {
+        if hi <= lo {
+            return self;
+        }
+        for &k in orders {
+            let x_end = hi.min(top.max(1.0) * 60.0 / k);
+            if x_end <= lo {
+                continue;
+            }
+            let from = (lo, k * lo / 60.0);
+            let to = (x_end, k * x_end / 60.0);
+            let style = Style::line("#888888")
+                .with_stroke(stroke)
+                .with_width(1.0)
+                .in_legend(false);
+            self.push(Series::new(format!("{k}×"), vec![from, to], style));
+            self.label_line(from, to, format!("{k}×"), "#888888");
+        }
+        self
+    }
+
     /// The chart as a standalone SVG document.
     pub fn to_svg(&self) -> String {
         let (w, h) = (self.width.max(200) as f64, self.height.max(150) as f64);
