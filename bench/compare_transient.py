@@ -8,9 +8,10 @@
    `cargo run --release -p rotordyn --example bench_transient` (HHT-α with α = 0 = Newmark
    average acceleration, fixed step; Craig-Bampton 12 modes; adaptive HHT-α).
 2. Lumped BRSB model with two SFDs and blade-tip rub: scipy solve_ivp RK45 and Radau
-   (bench/scipy/bench_brsb.py) against rotordyn DOPRI5 and HHT-α
-   (`--example export_brsb`, which also exports the model), same tolerances, error at the
-   end time against rotordyn DOPRI5 at rtol 1e-11.
+   (bench/scipy/bench_brsb.py) against rotordyn DOPRI5, HHT-α and SDIRK (L-stable ESDIRK of
+   order 4; `--sdirk-rtols`) (`--example export_brsb`, which also exports the model), same
+   tolerances, error at the end time against rotordyn DOPRI5 at rtol 1e-11; the
+   equal-accuracy rows take the fastest rotordyn run at least as accurate as scipy's.
 Python sides run single-threaded BLAS; everything runs one after the other.
 """
 
@@ -43,6 +44,7 @@ def main():
     ap.add_argument("--rtols", default="1e-6")
     ap.add_argument("--scipy-rtols", default="1e-6")
     ap.add_argument("--hht-rtols", default="1e-8,1e-10")
+    ap.add_argument("--sdirk-rtols", default="1e-9,2e-9,1e-8,2e-8,1e-7")
     ap.add_argument("--scipy-extra", default="Radau:1e-4")
     ap.add_argument("--skip-ross", action="store_true")
     ap.add_argument("--skip-brsb", action="store_true")
@@ -61,25 +63,34 @@ def main():
             oc = {c["case"]: c for c in ours["results"]}
             full, red = rr["rubbing_10000_steps"], rr.get("rubbing_10000_steps_reduced12", {})
             amp = lambda c: f"peak r {c['peak_radius_m'] * 1e6:.1f} µm"  # noqa: E731
+            # Ours: largest distance of node 12 from a tight reference over the run (see
+            # bench_transient.rs); ROSS's rub law differs, so only its amplitude is given.
+            err = lambda c: (f", error {c['error_m'] * 1e6:.2g} µm" if "error_m" in c else "")  # noqa: E731
+            ref = ours.get("reference", {})
+            if ref:
+                print(f"ROSS rub reference: {ref['method']} rtol {ref['rtol']:g}, {ref['steps']} steps, "
+                      f"{ms(ref['time_s'])}; against rtol/10: {ref['error_vs_rtol_over_10_m']:.1e} m")
             for key, label in (("newmark_fixed_10000", "rub, 10 000 Newmark steps (direct)"),):
                 o = oc[key]
+                newton = (f" (Newton stopping {o['newton_error_m']:.0e} m)" if "newton_error_m" in o else "")
                 rows.append(("rotor_example_with_damping", 204, label, ms(full["best_s"]), ms(o["best_s"]),
-                             full["best_s"] / o["best_s"], f"ROSS {amp(full)}; ours {amp(o)}"))
+                             full["best_s"] / o["best_s"], f"ROSS {amp(full)}; ours {amp(o)}{err(o)}{newton}"))
             for key, o in oc.items():
                 if key.startswith("newmark_fixed_10000_cb") and "best_s" in red:
                     rows.append(("rotor_example_with_damping", f"204 → {o['dofs']}",
                                  "rub, 10 000 Newmark steps (ROSS 12 modes / ours Craig–Bampton 12 modes)",
                                  ms(red["best_s"]), ms(o["best_s"]), red["best_s"] / o["best_s"],
-                                 f"ROSS {amp(red)}; ours {amp(o)}"))
+                                 f"ROSS {amp(red)}; ours {amp(o)}{err(o)}"))
                 if key.startswith("hht_adaptive"):
                     rows.append(("rotor_example_with_damping", 204,
                                  f"rub, ROSS fixed Newmark vs ours adaptive HHT-α ({key.split('rtol')[1]}, "
                                  f"{o['steps']} steps)", ms(full["best_s"]), ms(o["best_s"]),
-                                 full["best_s"] / o["best_s"], f"ours {amp(o)}"))
+                                 full["best_s"] / o["best_s"], f"ours {amp(o)}{err(o)}"))
         if not args.skip_brsb:
             model = tmp / "brsb.json"
             cargo_example("export_brsb", "--out", str(model), "--revs", args.revs, "--repeat", str(args.repeat),
-                          "--rtols", args.rtols, "--hht-rtols", args.hht_rtols)
+                          "--rtols", args.rtols, "--hht-rtols", args.hht_rtols,
+                          "--sdirk-rtols", args.sdirk_rtols)
             subprocess.check_call([py, str(REPO / "bench/scipy/bench_brsb.py"), "--model", str(model),
                                    "--out", str(tmp / "scipy.json"), "--rtols", args.scipy_rtols, "--extra", args.scipy_extra],
                                   cwd=REPO, env=ENV1, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use anyhow::{bail, Context, Result};
-use rotordyn::analysis::blade_alone::{blade_fan, BladeFanResult};
+use rotordyn::analysis::blade_alone::{blade_fan, blade_fan_staggered, BladeFanResult};
 use rotordyn::elements::blade::{BladeGeometry, Direction};
 use rotordyn::output::svg::{palette, Chart, Series, Stroke, Style};
 use rotordyn::output::table;
@@ -43,6 +43,10 @@ pub struct BladeArgs {
     /// (flapwise, depth = thickness).
     #[arg(long, default_value = "in-plane")]
     pub direction: String,
+    /// Stagger angle β in degrees (chord from the plane of rotation towards the spin axis):
+    /// the blade bends in both directions, coupled; replaces --direction.
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub stagger: Option<f64>,
     /// Speeds FROM:TO:COUNT, e.g. 0:10000rpm:21 (bare numbers are rpm).
     #[arg(long)]
     pub speeds: String,
@@ -102,7 +106,15 @@ pub fn run(a: &BladeArgs) -> Result<()> {
         rotary_inertia: !a.no_rotary_inertia,
     };
     let speeds = units::parse_speed_range(&a.speeds)?;
-    let fan = blade_fan(&geo, dir, &speeds, a.modes)?;
+    let fan = match a.stagger {
+        None => blade_fan(&geo, dir, &speeds, a.modes)?,
+        Some(deg) => {
+            if !(deg.is_finite() && (-180.0..=180.0).contains(&deg)) {
+                bail!("--stagger {deg}: expected an angle in degrees from -180 to 180");
+            }
+            blade_fan_staggered(&geo, deg.to_radians(), &speeds, a.modes)?
+        }
+    };
     if a.output.json {
         println!("{}", serde_json::to_string_pretty(&fan)?);
     } else {
@@ -121,6 +133,17 @@ fn direction_name(d: Direction) -> &'static str {
     match d {
         Direction::InPlane => "in-plane",
         Direction::OutOfPlane => "out-of-plane",
+    }
+}
+
+/// "in-plane", "out-of-plane" or "staggered 30°" for titles.
+fn bending_name(f: &BladeFanResult) -> String {
+    match f.stagger {
+        Some(b) => format!(
+            "staggered {:.1}°, coupled in- and out-of-plane",
+            b.to_degrees()
+        ),
+        None => direction_name(f.direction).to_string(),
     }
 }
 
@@ -147,7 +170,7 @@ fn fan_table(f: &BladeFanResult) -> String {
     let h: Vec<&str> = header.iter().map(String::as_str).collect();
     format!(
         "Clamped blade, {} bending, natural frequencies in the rotating frame (negative: divergent)\n{}",
-        direction_name(f.direction),
+        bending_name(f),
         table::render(&h, &rows)
     )
 }
@@ -186,7 +209,7 @@ fn fan_svg(f: &BladeFanResult) -> String {
         .flatten()
         .fold(0.0_f64, |a, &v| a.min(v * HZ));
     let mut c = Chart::new(
-        format!("Blade fan plot ({} bending)", direction_name(f.direction)),
+        format!("Blade fan plot ({} bending)", bending_name(f)),
         "Speed (rpm)",
         "Frequency in the rotating frame (Hz)",
     );

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::Result;
 use rotordyn::analysis::bladed_campbell::{
-    bladed_campbell_with, BladedCampbellOptions, BladedCampbellResult,
+    bladed_campbell_with, BladedCampbellOptions, BladedCampbellResult, BladedCriticalSpeed,
 };
 use rotordyn::analysis::bladed_modal::{
     bladed_modal, BladedModalOptions, BladedModalResult, BladedMode, Coupling, Frame,
@@ -15,7 +15,8 @@ use rotordyn::analysis::ModeKind;
 use rotordyn::assembly::bladed::BladedSystem;
 use rotordyn::assembly::RotorSystem;
 use rotordyn::model::Model;
-use rotordyn::output::svg::{palette, Chart, Series, Stroke, Style};
+use rotordyn::output::bladed_plots::{bladed_mode_svg, RotorView};
+use rotordyn::output::svg::{palette, Chart, Marker, Series, Stroke, Style};
 use rotordyn::output::table;
 use rotordyn::units;
 
@@ -76,6 +77,28 @@ pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result
     if let Some(dir) = &out.out {
         out_dir(dir)?;
         write(dir, "modes.csv", &modal_csv(&r))?;
+        let view = match &src {
+            Source::Fe(_, rotor) => RotorView::Fe(&rotor.dofs),
+            Source::Lumped(_) => RotorView::Named,
+        };
+        for (i, m) in r
+            .modes
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| !m.rigid_body)
+            .take(12)
+        {
+            let title = format!(
+                "Mode {i}: {:.2} Hz ({} frame), {}, {}, at {:.0} rpm",
+                m.damped_frequency_rad_s * HZ,
+                frame_name(m.frame),
+                kind_label(m.kind, m.nodal_diameter, m.couples_with),
+                table::whirl_name(m.whirl),
+                units::rad_s_to_rpm(r.speed_rad_s)
+            );
+            let svg = bladed_mode_svg(&title, &sys, m, view);
+            write(dir, &format!("mode_shape_{i}.svg"), &svg)?;
+        }
     }
     Ok(())
 }
@@ -90,8 +113,12 @@ pub fn campbell(
 ) -> Result<()> {
     let src = Source::load(path)?;
     let speeds = units::parse_speed_range(speeds)?;
+    if let Some(o) = orders.iter().find(|o| !(o.is_finite() && **o > 0.0)) {
+        anyhow::bail!("--orders: {o} is not a positive number");
+    }
     let opts = BladedCampbellOptions {
         n_modes: modes,
+        orders: orders.to_vec(),
         ..Default::default()
     };
     let bar = progress(speeds.len() as u64);
@@ -105,6 +132,7 @@ pub fn campbell(
     if let Some(dir) = &out.out {
         out_dir(dir)?;
         write(dir, "campbell.csv", &campbell_csv(&c))?;
+        write(dir, "critical_speeds.csv", &critical_csv(&c))?;
         write(dir, "campbell.svg", &campbell_svg(&c, orders))?;
     }
     Ok(())
@@ -186,12 +214,12 @@ fn mode_row(i: usize, m: &BladedMode) -> Vec<String> {
 
 fn modal_csv(r: &BladedModalResult) -> String {
     let mut s = String::from(
-        "mode,frequency_rad_s,frequency_hz,natural_frequency_rad_s,damping_ratio,log_dec,kind,nodal_diameter,couples_with,whirl,frame,blade_energy_fraction,rigid\n",
+        "mode,frequency_rad_s,frequency_hz,natural_frequency_rad_s,damping_ratio,log_dec,kind,nodal_diameter,couples_with,whirl,frame,blade_energy_fraction,rigid,inertial_frequency_rad_s,rotating_frequency_rad_s\n",
     );
     for (i, m) in r.modes.iter().enumerate() {
         let _ = writeln!(
             s,
-            "{i},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{i},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             m.damped_frequency_rad_s,
             m.damped_frequency_rad_s * HZ,
             m.natural_frequency_rad_s,
@@ -205,7 +233,13 @@ fn modal_csv(r: &BladedModalResult) -> String {
             table::whirl_name(m.whirl),
             frame_name(m.frame),
             m.blade_energy_fraction,
-            m.rigid_body
+            m.rigid_body,
+            m.inertial_frequency_rad_s
+                .map(|f| f.to_string())
+                .unwrap_or_default(),
+            m.rotating_frequency_rad_s
+                .map(|f| f.to_string())
+                .unwrap_or_default()
         );
     }
     s
@@ -217,7 +251,8 @@ fn track_label(c: &BladedCampbellResult, t: usize) -> String {
 }
 
 fn campbell_table(c: &BladedCampbellResult) -> String {
-    let mut s = String::from("Bladed Campbell diagram: damped frequencies (Hz)\n");
+    let mut s =
+        String::from("Bladed Campbell diagram: damped frequencies (Hz), each track in its frame\n");
     for n in &c.notes {
         let _ = writeln!(s, "note: {n}");
     }
@@ -249,6 +284,85 @@ fn campbell_table(c: &BladedCampbellResult) -> String {
         .collect();
     let h: Vec<&str> = header.iter().map(String::as_str).collect();
     s.push_str(&table::render(&h, &rows));
+    s.push_str(&critical_table(c));
+    s
+}
+
+/// Whether engine order matches the nodal diameter, as table text.
+fn eo_match(cs: &BladedCriticalSpeed) -> &'static str {
+    match cs.engine_order_match {
+        Some(true) => "yes",
+        Some(false) => "no",
+        None => "",
+    }
+}
+
+fn critical_table(c: &BladedCampbellResult) -> String {
+    let mut s = String::from(
+        "\nCritical speeds (track frequency = order × speed; inertial: rotor coordinates, \
+         rotating: blade coordinates; EO match: the engine order drives the nodal diameter)\n",
+    );
+    if c.critical_speeds.is_empty() {
+        s.push_str("  none in the speed range\n");
+        return s;
+    }
+    let rows: Vec<Vec<String>> = c
+        .critical_speeds
+        .iter()
+        .map(|cs| {
+            vec![
+                order_name(cs.order),
+                frame_name(cs.frame).to_string(),
+                table::fixed(cs.speed_rpm, 1),
+                table::fixed(cs.frequency_rad_s * HZ, 3),
+                cs.mode.to_string(),
+                kind_label(cs.kind, cs.nodal_diameter, None),
+                table::whirl_name(cs.whirl).to_string(),
+                format!("{:.3e}", cs.log_dec),
+                eo_match(cs).to_string(),
+                if cs.converged { "" } else { "not converged" }.to_string(),
+            ]
+        })
+        .collect();
+    s.push_str(&table::render(
+        &[
+            "order", "frame", "rpm", "f Hz", "track", "kind", "whirl", "log dec", "EO match", "",
+        ],
+        &rows,
+    ));
+    s
+}
+
+fn order_name(k: f64) -> String {
+    format!("{}×", rotordyn::output::svg::format_number(k))
+}
+
+fn critical_csv(c: &BladedCampbellResult) -> String {
+    let mut s = String::from(
+        "order,frame,speed_rad_s,speed_rpm,frequency_rad_s,frequency_hz,track,kind,nodal_diameter,whirl,log_dec,engine_order_match,residual_rad_s,converged\n",
+    );
+    for cs in &c.critical_speeds {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            cs.order,
+            frame_name(cs.frame),
+            cs.speed_rad_s,
+            cs.speed_rpm,
+            cs.frequency_rad_s,
+            cs.frequency_rad_s * HZ,
+            cs.mode,
+            table::kind_name(cs.kind),
+            cs.nodal_diameter.map(|d| d.to_string()).unwrap_or_default(),
+            table::whirl_name(cs.whirl),
+            cs.log_dec,
+            cs.engine_order_match
+                .map(|b| b.to_string())
+                .unwrap_or_default(),
+            cs.residual_rad_s,
+            cs.converged
+        );
+    }
     s
 }
 
@@ -306,5 +420,29 @@ fn campbell_svg(c: &BladedCampbellResult, orders: &[f64]) -> String {
         rpm.last().copied().unwrap_or(0.0),
     );
     chart.order_lines((lo, hi), top, orders, Stroke::Dotted);
+    // Critical speeds on the order lines: circles where the rotor's (inertial) frequency
+    // crosses, triangles where the blades' (rotating-frame) frequency does.
+    for (frame, marker, name) in [
+        (
+            Frame::Inertial,
+            Marker::Circle,
+            "critical speed (inertial frame)",
+        ),
+        (
+            Frame::Rotating,
+            Marker::Triangle,
+            "resonance (rotating frame)",
+        ),
+    ] {
+        let pts: Vec<(f64, f64)> = c
+            .critical_speeds
+            .iter()
+            .filter(|cs| cs.frame == frame)
+            .map(|cs| (cs.speed_rpm, cs.order * cs.speed_rad_s * HZ))
+            .collect();
+        if !pts.is_empty() {
+            chart.push(Series::new(name, pts, Style::markers("#000000", marker)));
+        }
+    }
     chart.with_y_range(0.0, top.max(1.0) * 1.1).to_svg()
 }

@@ -13,7 +13,7 @@ use rotordyn::assembly::nonlinear_build::{
     build_lumped_nonlinear, build_model_blade_rubs, build_nonlinear,
 };
 use rotordyn::assembly::RotorSystem;
-use rotordyn::integrate::{DopriOptions, HhtOptions, SpeedProfile};
+use rotordyn::integrate::{DopriOptions, HhtOptions, SdirkOptions, SpeedProfile};
 use rotordyn::model::Model;
 use rotordyn::output::transient_out;
 use rotordyn::units;
@@ -38,8 +38,9 @@ pub struct TransientArgs {
     /// Length of the run in revolutions (constant speed only).
     #[arg(long)]
     revs: Option<f64>,
-    /// Integrator: dopri (adaptive explicit Dormand–Prince 5(4)), hht (implicit HHT-α), or
-    /// auto: hht for bladed and lumped models (stiff blade modes), dopri otherwise.
+    /// Integrator: dopri (adaptive explicit Dormand–Prince 5(4)), hht (implicit HHT-α),
+    /// sdirk (implicit L-stable 4th-order ESDIRK), or auto: hht for bladed and lumped models
+    /// (stiff blade modes), dopri otherwise.
     #[arg(long, default_value = "auto")]
     method: String,
     /// Relative tolerance of the step-size control.
@@ -214,7 +215,14 @@ fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
                 ..Default::default()
             }))
         }
-        other => bail!("--method '{other}': expected auto, dopri or hht"),
+        "sdirk" | "esdirk" => Ok(Method::Sdirk(SdirkOptions {
+            rtol: a.rtol,
+            atol: a.atol,
+            atol_v: 1e3 * a.atol,
+            fixed_step: fixed,
+            ..Default::default()
+        })),
+        other => bail!("--method '{other}': expected auto, dopri, hht or sdirk"),
     }
 }
 

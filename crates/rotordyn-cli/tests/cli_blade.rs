@@ -95,3 +95,23 @@ fn bad_arguments_fail_with_a_message() {
         );
     }
 }
+
+#[test]
+fn staggered_blade_at_zero_stagger_keeps_the_flapwise_oracle() {
+    // At β = 0 the staggered blade's lowest mode is the flapwise (out-of-plane) one, decoupled
+    // from the in-plane bending: REFERENCES §6 again (4-decimal table: 1e-4 absolute).
+    let (a, i) = (0.05 * 0.01, 0.05 * 0.01_f64.powi(3) / 12.0);
+    let ts = (7800.0 * a / (2e11 * i)).sqrt();
+    let speed = format!("0:{}rad/s:2", 10.0 / ts);
+    let o = blade(&["--stagger", "0", "--speeds", &speed, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["stagger"].as_f64(), Some(0.0));
+    for (i, want) in [(0, 3.5160), (1, 11.2023)] {
+        let got = v["frequencies_rad_s"][0][i].as_f64().unwrap() * ts;
+        assert!((got - want).abs() < 1e-4, "speed {i}: {got} vs {want}");
+    }
+    let o = blade(&["--stagger", "200", "--speeds", "0:100:2"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("--stagger"), "{err}");
+}

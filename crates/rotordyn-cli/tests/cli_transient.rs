@@ -277,7 +277,7 @@ fn bad_arguments_fail_cleanly() {
         (with(&["--run-up", "4000", "--duration", "1"]), "FROM:TO"),
         (
             with(&["--speed", "4000", "--revs", "10", "--method", "euler"]),
-            "expected auto, dopri or hht",
+            "expected auto, dopri, hht or sdirk",
         ),
         (
             with(&["--speed", "4000", "--revs", "10", "--rtol", "0"]),

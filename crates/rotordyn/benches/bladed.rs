@@ -1,11 +1,14 @@
 //! Campbell diagrams (50 speeds) of bladed rotors: the lumped brsb example (Coleman, 4
 //! blades) and a 24-blade stage on disk 2 of the Friswell 5.9.1 rotor (Coleman, FE rotor
-//! rebuilt at each speed). Results: docs/benchmarks.md.
+//! rebuilt at each speed); Floquet modal solutions at one speed on the full and the truncated
+//! modal basis. Results: docs/benchmarks.md.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rotordyn::analysis::bladed_campbell::{
     bladed_campbell, bladed_campbell_with, BladedCampbellOptions,
 };
+use rotordyn::analysis::bladed_modal::{bladed_modal, BladedModalOptions, MethodChoice};
+use rotordyn::analysis::floquet::{monodromy, FloquetOptions};
 use rotordyn::assembly::bladed::BladedSystem;
 use rotordyn::assembly::RotorSystem;
 use rotordyn::elements::blade::{BladeGeometry, Direction};
@@ -26,6 +29,7 @@ fn friswell_24() -> rotordyn::model::Model {
                 .collect(),
             geometry: BladeGeometry::uniform(0.1, 0.175, 0.01, 0.03, 2.11e11, 8.12e10, 7810.0, 4),
             direction: Direction::InPlane,
+            stagger: None,
             alpha: 0.0,
             beta: 1e-5,
             e_factors: vec![1.0; n],
@@ -54,6 +58,36 @@ fn bench(c: &mut Criterion) {
     let speeds = rotordyn::units::linspace(0.0, rotordyn::units::rpm_to_rad_s(10000.0), 50);
     g.bench_function("friswell + 24 blades campbell 50 speeds", |b| {
         b.iter(|| bladed_campbell_with(&build, &speeds, &opts, &|| {}).unwrap())
+    });
+    // Floquet (forced; Coleman applies to both) at one speed, 10 modes.
+    let floquet = |reduce: bool| BladedModalOptions {
+        n_modes: Some(10),
+        method: MethodChoice::Floquet,
+        floquet: FloquetOptions {
+            reduce,
+            ..Default::default()
+        },
+    };
+    let w = rotordyn::units::rpm_to_rad_s(6000.0);
+    g.bench_function("brsb floquet 6000 rpm full basis", |b| {
+        b.iter(|| bladed_modal(&sys, w, &floquet(false)).unwrap())
+    });
+    g.bench_function("brsb floquet 6000 rpm reduced basis", |b| {
+        b.iter(|| bladed_modal(&sys, w, &floquet(true)).unwrap())
+    });
+    let big = build(w).unwrap();
+    g.bench_function("friswell + 24 blades floquet 6000 rpm reduced basis", |b| {
+        b.iter(|| bladed_modal(&big, w, &floquet(true)).unwrap())
+    });
+    // The full basis (all coordinates) needs too many steps to time whole: 16 steps give
+    // its cost per step.
+    let per_step = FloquetOptions {
+        reduce: false,
+        steps: Some(16),
+        ..Default::default()
+    };
+    g.bench_function("friswell + 24 blades monodromy full basis 16 steps", |b| {
+        b.iter(|| monodromy(&big, w, &per_step).unwrap())
     });
     g.finish();
 }

@@ -2,10 +2,16 @@
 //! file: rotor_example_with_damping (ROSS `Rotor.save`), rub at node 12 (clearance 7.95e-5 m,
 //! k 1.1e6 N/m, c 40 N·s/m, friction 0.3), unbalance 5e-4 kg·m at node 12 phase −90°,
 //! 1200 rpm, 10 000 fixed steps of 1e-4 s (HHT-α with α = 0: Newmark average acceleration),
-//! plus adaptive HHT-α and DOPRI5 at `--rtol`. Prints JSON (best of `--repeat`).
+//! plus adaptive HHT-α and DOPRI5 at `--rtol`. Prints JSON (best of `--repeat`), with each
+//! run's error: the largest distance over the run between its node-12 (x, y) and that of a
+//! reference, adaptive HHT-α (α = 0) at `--ref-rtol` (checked against 10× tighter), and, for
+//! the fixed-step run, the part of it due to the Newton stopping test (against the same
+//! fixed steps with `newton_tol` = 1e-10).
 //!
 //! `cargo run --release -p rotordyn --example bench_transient -- [--repeat N] [--rtol 1e-6]
-//! [--dopri] (DOPRI5 is slow on this stiff FE model: minutes) [--series FILE]`
+//! [--ref-rtol 1e-9] [--dopri] (DOPRI5 is slow on this stiff FE model: minutes)
+//! [--series FILE] [--fixed-only]` (`--fixed-only`: only the fixed-step run, no reference,
+//! e.g. to count its instructions with callgrind)
 
 use rotordyn::analysis::unbalance::Unbalance;
 use rotordyn::assembly::{Dof, RotorSystem};
@@ -97,6 +103,15 @@ fn best<F: FnMut(&mut FeTransient) -> TransientResult>(
     (bestt, last.unwrap())
 }
 
+/// Largest distance between the node-12 (x, y) of two runs on the same output times.
+fn distance(a: &TransientResult, b: &TransientResult) -> f64 {
+    let (ax, ay, bx, by) = (a.q_column(0), a.q_column(1), b.q_column(0), b.q_column(1));
+    assert_eq!(ax.len(), bx.len(), "different output times");
+    (0..ax.len())
+        .map(|k| (ax[k] - bx[k]).hypot(ay[k] - by[k]))
+        .fold(0.0, f64::max)
+}
+
 fn summary(name: &str, time: f64, r: &TransientResult) -> serde_json::Value {
     let (x, y) = (r.q_column(0), r.q_column(1));
     let rad: Vec<f64> = x.iter().zip(&y).map(|(a, b)| a.hypot(*b)).collect();
@@ -142,10 +157,50 @@ fn main() {
         fixed_step: Some(DT),
         ..Default::default()
     };
+    // Reference: adaptive trapezoidal rule (α = 0) at ref_rtol, and 10× tighter to check it.
+    let ref_rtol: f64 = arg(&args, "--ref-rtol", 1e-9);
+    if args.iter().any(|a| a == "--fixed-only") {
+        let (t, r) = best(&|| system(&sys), repeat, |s| {
+            hht(s, 0.0, &zero, &zero, &out, &fixed).expect("hht fixed")
+        });
+        let c = summary("newmark_fixed_10000", t, &r);
+        println!("{}", serde_json::to_string_pretty(&c).unwrap());
+        return;
+    }
+    let reference = |rtol: f64| {
+        let o = HhtOptions {
+            alpha: 0.0,
+            rtol,
+            atol: 1e-4 * rtol,
+            atol_v: 1e-2 * rtol,
+            h_max: 1e-4,
+            ..Default::default()
+        };
+        hht(&mut system(&sys), 0.0, &zero, &zero, &out, &o).expect("reference")
+    };
+    let t_ref = Instant::now();
+    let rref = reference(ref_rtol);
+    let t_ref = t_ref.elapsed().as_secs_f64();
+    let rref2 = reference(0.1 * ref_rtol);
+    let ref_error = distance(&rref, &rref2);
+    let error = |c: &mut serde_json::Value, r: &TransientResult| {
+        c["error_m"] = distance(r, &rref).into();
+    };
+
     let (t, r) = best(&|| system(&sys), repeat, |s| {
         hht(s, 0.0, &zero, &zero, &out, &fixed).expect("hht fixed")
     });
-    cases.push(summary("newmark_fixed_10000", t, &r));
+    let mut c = summary("newmark_fixed_10000", t, &r);
+    error(&mut c, &r);
+    // The same fixed steps with the Newton iterations converged much further.
+    let tight = HhtOptions {
+        newton_tol: 1e-10,
+        ..fixed
+    };
+    let rt = hht(&mut system(&sys), 0.0, &zero, &zero, &out, &tight).expect("hht tight");
+    c["newton_error_m"] = distance(&r, &rt).into();
+    c["newton_tight_iterations"] = rt.stats.newton_iterations.into();
+    cases.push(c);
     if let Some(path) = args
         .iter()
         .position(|a| a == "--series")
@@ -172,6 +227,7 @@ fn main() {
     });
     let mut c = summary(&format!("newmark_fixed_10000_cb{modes}"), t, &r);
     c["dofs"] = rdim.into();
+    error(&mut c, &r);
     cases.push(c);
 
     let adapt = HhtOptions {
@@ -184,7 +240,9 @@ fn main() {
     let (t, r) = best(&|| system(&sys), repeat, |s| {
         hht(s, 0.0, &zero, &zero, &out, &adapt).expect("hht")
     });
-    cases.push(summary(&format!("hht_adaptive_rtol{rtol:e}"), t, &r));
+    let mut c = summary(&format!("hht_adaptive_rtol{rtol:e}"), t, &r);
+    error(&mut c, &r);
+    cases.push(c);
 
     if args.iter().any(|a| a == "--dopri") {
         let dop = DopriOptions {
@@ -195,11 +253,17 @@ fn main() {
         let (t, r) = best(&|| system(&sys), repeat.min(2), |s| {
             dopri5(s, 0.0, &zero, &zero, &out, &dop).expect("dopri5")
         });
-        cases.push(summary(&format!("dopri5_rtol{rtol:e}"), t, &r));
+        let mut c = summary(&format!("dopri5_rtol{rtol:e}"), t, &r);
+        error(&mut c, &r);
+        cases.push(c);
     }
     let js = serde_json::json!({
         "model": "rotor_example_with_damping", "dofs": n, "steps": STEPS, "dt_s": DT,
-        "threads": rayon_threads(), "bandwidths": [bandwidths.0, bandwidths.1], "results": cases,
+        "threads": rayon_threads(), "bandwidths": [bandwidths.0, bandwidths.1],
+        "reference": {"method": "hht-alpha, alpha 0, adaptive", "rtol": ref_rtol,
+            "steps": rref.stats.steps, "time_s": t_ref,
+            "error_vs_rtol_over_10_m": ref_error},
+        "results": cases,
     });
     println!("{}", serde_json::to_string_pretty(&js).unwrap());
 }

@@ -7,7 +7,11 @@
 //! each tolerance, and a DOPRI5 reference at rtol 1e-11) to a JSON file.
 //!
 //! `cargo run --release -p rotordyn --example export_brsb -- --out /tmp/brsb.json
-//!  [--revs 50] [--speed 1000] [--repeat 3] [--rtols 1e-6,1e-8] [--hht-rtols 1e-9,1e-10]`
+//!  [--revs 50] [--speed 1000] [--repeat 3] [--rtols 1e-6,1e-8] [--hht-rtols 1e-9,1e-10]
+//!  [--sdirk-rtols 1e-6,1e-8] [--hairer-wanner] [--newton-tol 0.1] [--jacobian-reuse 0]
+//!  [--eval-rate] [--reference FILE]`
+//! (`--eval-rate`: only print system evaluations per second and exit; `--reference FILE`:
+//! take the reference from an earlier export of the same run)
 
 use rotordyn::assembly::bladed::BladedSystem;
 use rotordyn::elements::blade_rub::{BladeRub, BladeRubParams, BladeTip};
@@ -17,6 +21,7 @@ use rotordyn::elements::rub::{Friction, DEFAULT_V_EPS};
 use rotordyn::elements::sfd::{Sfd, SfdParams};
 use rotordyn::integrate::bladed::BladedTransient;
 use rotordyn::integrate::{dopri5, hht, DopriOptions, HhtOptions, OutputSpec, SpeedProfile};
+use rotordyn::integrate::{sdirk, SdirkOptions};
 use rotordyn::integrate::{SecondOrderSystem, TransientResult};
 use serde_json::{json, Value};
 use std::time::Instant;
@@ -89,7 +94,7 @@ fn main() {
     let repeat: usize = arg(&args, "--repeat", 3);
     let rtols: Vec<f64> = arg(&args, "--rtols", "1e-6,1e-8".to_string())
         .split(',')
-        .map(|s| s.parse().expect("rtol"))
+        .filter_map(|s| s.parse().ok())
         .collect();
     let model = rotordyn::model::examples::brsb();
     let lumped = model.lumped.as_ref().expect("lumped");
@@ -168,6 +173,10 @@ fn main() {
     // rotordyn runs: start at rest at the origin (gravity and unbalance switch on at t = 0).
     let out = OutputSpec::uniform(0.0, duration, 1);
     let zero = vec![0.0; n];
+    if args.iter().any(|a| a == "--eval-rate") {
+        eval_rate(&sys, lumped, speed, tip_radius, &states[1]);
+        return;
+    }
     let make = || {
         BladedTransient::new(
             BladedSystem::from_lumped(lumped).unwrap(),
@@ -192,7 +201,8 @@ fn main() {
         let r = last.unwrap();
         let k = r.len() - 1;
         json!({"best_s": best, "steps": r.stats.steps, "rejected": r.stats.rejected,
-               "evaluations": r.stats.evaluations, "q_end": r.q_row(k), "v_end": r.v_row(k)})
+               "evaluations": r.stats.evaluations, "factorizations": r.stats.factorizations,
+               "newton_iterations": r.stats.newton_iterations, "q_end": r.q_row(k), "v_end": r.v_row(k)})
     };
     let dop = |rtol: f64| DopriOptions {
         rtol,
@@ -200,9 +210,23 @@ fn main() {
         atol_v: rtol,
         ..Default::default()
     };
-    let reference = timed(1, &|s| {
-        dopri5(s, 0.0, &zero, &zero, &out, &dop(1e-11)).expect("reference")
-    });
+    // `--reference FILE`: reuse the reference of an earlier export of the same run.
+    let reference = match args.iter().position(|a| a == "--reference") {
+        Some(i) => {
+            let old: Value =
+                serde_json::from_str(&std::fs::read_to_string(&args[i + 1]).expect("reference"))
+                    .expect("reference json");
+            assert_eq!(
+                old["duration_s"].as_f64(),
+                Some(duration),
+                "other run length"
+            );
+            old["rotordyn"]["reference"].clone()
+        }
+        None => timed(1, &|s| {
+            dopri5(s, 0.0, &zero, &zero, &out, &dop(1e-11)).expect("reference")
+        }),
+    };
     let mut runs = Vec::new();
     for &rtol in &rtols {
         let mut r = timed(repeat, &|s| {
@@ -245,6 +269,43 @@ fn main() {
         r["rtol"] = rtol.into();
         runs.push(r);
     }
+    // SDIRK (L-stable, order 4) tolerances.
+    let sdirk_rtols: Vec<f64> = arg(&args, "--sdirk-rtols", String::new())
+        .split(',')
+        .filter_map(|s| s.parse().ok())
+        .collect();
+    for &rtol in &sdirk_rtols {
+        let so = SdirkOptions {
+            rtol,
+            atol: rtol * 1e-3,
+            atol_v: rtol,
+            scheme: if args.iter().any(|a| a == "--hairer-wanner") {
+                rotordyn::integrate::SdirkScheme::HairerWanner
+            } else {
+                Default::default()
+            },
+            newton_tol: arg(&args, "--newton-tol", 0.1),
+            jacobian_reuse: arg(&args, "--jacobian-reuse", 0.0),
+            ..Default::default()
+        };
+        let mut r = timed(repeat, &|s| {
+            sdirk(s, 0.0, &zero, &zero, &out, &so).expect("sdirk")
+        });
+        r["method"] = "SDIRK4 (ESDIRK4(3)6L)".into();
+        r["rtol"] = rtol.into();
+        let err = r["q_end"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(reference["q_end"].as_array().unwrap())
+            .map(|(a, b)| (a.as_f64().unwrap() - b.as_f64().unwrap()).abs())
+            .fold(0.0, f64::max);
+        eprintln!(
+            "sdirk rtol {rtol:e}: {:.3} s, error {err:.2e} m, {} steps, {} rejected, {} evaluations, {} factorizations",
+            r["best_s"], r["steps"], r["rejected"], r["evaluations"], r["factorizations"]
+        );
+        runs.push(r);
+    }
     let js = json!({
         "n": n, "n_rotor": nr, "speed_rad_s": speed, "revs": revs, "duration_s": duration,
         "rotor": {"m": mat(&sys.m), "c": mat(&sys.c), "g": mat(&sys.g), "k": mat(&sys.k),
@@ -266,4 +327,60 @@ fn main() {
     });
     std::fs::write(&out_path, js.to_string()).expect("write");
     eprintln!("wrote {out_path}");
+}
+
+/// Prints evaluations per second of `acceleration`, `residual` and `factor_newton` +
+/// `solve_newton` on the benchmark system at one state (`--eval-rate`).
+fn eval_rate(
+    sys: &BladedSystem,
+    lumped: &rotordyn::model::lumped::LumpedModel,
+    speed: f64,
+    tip_radius: f64,
+    (q, v): &(Vec<f64>, Vec<f64>),
+) {
+    let mut s = BladedTransient::new(
+        BladedSystem::from_lumped(lumped).unwrap(),
+        SpeedProfile::Constant(speed),
+        elements(sys, tip_radius),
+    )
+    .expect("transient");
+    let n = sys.n();
+    let mut a = vec![0.0; n];
+    let mut r = vec![0.0; n];
+    let reps = 20_000;
+    let rate = |f: &mut dyn FnMut(usize)| {
+        let t = Instant::now();
+        for k in 0..reps {
+            f(k);
+        }
+        reps as f64 / t.elapsed().as_secs_f64()
+    };
+    let acc = rate(&mut |k| s.acceleration(1e-6 * k as f64, q, v, &mut a).unwrap());
+    let res = rate(&mut |k| s.residual(1e-6 * k as f64, q, v, &a, &mut r).unwrap());
+    // Newton iterations of one stage: residuals at one time (matrices reused).
+    let res_same_t = rate(&mut |_| s.residual(1e-3, q, v, &a, &mut r).unwrap());
+    s.factor_newton(1e-3, q, v, &a, 1.0, 1e-6, 1e-12).unwrap();
+    let solve = rate(&mut |_| {
+        r.copy_from_slice(&a);
+        s.solve_newton(&mut r).unwrap();
+    });
+    let newton = rate(&mut |k| {
+        s.factor_newton(1e-6 * k as f64, q, v, &a, 1.0, 1e-6, 1e-12)
+            .unwrap();
+        r.copy_from_slice(&a);
+        s.solve_newton(&mut r).unwrap();
+    });
+    let mut pm = sys.periodic_matrices(0.0, speed, 0.0);
+    let mut f = vec![0.0; n];
+    let assembly = rate(&mut |k| {
+        let eta = 1e-3 * k as f64;
+        sys.periodic_matrices_into(eta, speed, 0.0, &mut pm);
+        sys.forcing_into(eta, speed, 0.0, &mut f);
+    });
+    println!(
+        "{}",
+        json!({"n": n, "assembly_per_s": assembly, "acceleration_per_s": acc, "residual_per_s": res,
+               "factor_and_solve_newton_per_s": newton,
+               "residual_same_t_per_s": res_same_t, "solve_newton_per_s": solve})
+    );
 }

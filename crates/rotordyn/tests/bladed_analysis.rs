@@ -87,6 +87,8 @@ fn system(r: Rotor, n: usize, elements: usize) -> BladedSystem {
             x: 2,
             y: 3,
             phi: 4,
+            z: None,
+            tilt: None,
             angles,
             blades: vec![blade(elements); n],
             direction: Direction::InPlane,
@@ -539,4 +541,63 @@ fn debug_print() {
         println!("{:?} {:?} {:?}", r.method, r.notes, t.elapsed());
         print(&r);
     }
+}
+
+/// Largest relative distance |λ_a − λ_b| / |λ_a| from each mode of `a` to the nearest of `b`.
+fn worst_lambda(a: &BladedModalResult, b: &BladedModalResult) -> f64 {
+    a.modes
+        .iter()
+        .map(|x| {
+            b.modes
+                .iter()
+                .map(|y| {
+                    (x.eigenvalue_re - y.eigenvalue_re).hypot(x.eigenvalue_im - y.eigenvalue_im)
+                })
+                .fold(f64::INFINITY, f64::min)
+                / x.natural_frequency_rad_s.max(1e-300)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn reduced_floquet_agrees_with_full_floquet_and_coleman() {
+    let model = rotordyn::model::examples::brsb();
+    let mut sys = BladedSystem::from_lumped(model.lumped.as_ref().unwrap()).unwrap();
+    // Coleman averages the eccentric mass out: without it both methods solve one problem.
+    sys.eccentricities.clear();
+    let speed = rotordyn::units::rpm_to_rad_s(6000.0);
+    let run = |reduce: bool, n: usize| {
+        let t = std::time::Instant::now();
+        let mut o = opts(MethodChoice::Floquet, n);
+        o.floquet.reduce = reduce;
+        let r = bladed_modal(&sys, speed, &o).unwrap();
+        (r, t.elapsed().as_secs_f64())
+    };
+    let c = coleman(&sys, speed, 10);
+    let (full, t_full) = run(false, 10);
+    assert_eq!(full.modes.len(), c.modes.len());
+    let (red, t_red) = run(true, 10);
+    assert!(red.notes.iter().any(|n| n.contains("basis of the lowest")));
+    assert_eq!(red.modes.len(), c.modes.len());
+    let (d_full, d_col) = (worst_lambda(&red, &full), worst_lambda(&red, &c));
+    println!(
+        "reduced Floquet vs full {d_full:e}, vs Coleman {d_col:e}; {t_red:.2} s vs {t_full:.2} s; {:?}",
+        red.notes
+    );
+    // 1e-6: the integration's own accuracy requirement (exponents with an estimated relative
+    // error above 1e-6 are dropped); truncation must not be the larger error.
+    assert!(d_full < 1e-6 && d_col < 1e-6);
+    // Full basis against Coleman, mode by mode (no spurious exponent in between).
+    assert!(
+        worst_lambda(&full, &c) < 1e-6,
+        "{}",
+        worst_lambda(&full, &c)
+    );
+    for (x, y) in red.modes.iter().zip(&c.modes) {
+        assert_eq!(x.kind, y.kind);
+        assert_eq!(x.nodal_diameter, y.nodal_diameter);
+    }
+    let mut o = opts(MethodChoice::Floquet, 10);
+    o.floquet.basis_cutoff = 0.5;
+    assert!(bladed_modal(&sys, speed, &o).is_err());
 }

@@ -289,8 +289,8 @@ fn rigid_blades_add_their_mass_and_inertia_to_the_disk() {
 #[test]
 fn blades_on_a_finite_element_disk_act_as_mass_and_polar_inertia_when_rigid() {
     // Friswell's rotor with four very stiff blades on disk 2: the lowest modes at rest equal
-    // those of the plain rotor with that disk's mass + 4 m_b and polar inertia + 4 S2 (the
-    // blade model couples to x, y and torsion only, so Id is unchanged). 1e-6 as above.
+    // those of the plain rotor with that disk's mass + 4 m_b, polar inertia + 4 S2 and
+    // diametral inertia + 4 S2/2 (rigid tilt of the blades). 1e-6 as above.
     let text = examples::FRISWELL_TOML.to_string()
         + r#"
 [[blades]]
@@ -315,10 +315,12 @@ elements = 4
     let d = plain.disks.iter_mut().find(|d| d.node == 4).unwrap();
     d.mass += 4.0 * b.mass;
     d.ip += 4.0 * b.s2;
+    d.id += 2.0 * b.s2;
     let rp = RotorSystem::assemble(&plain).unwrap();
     let mp = rp.matrices_at(0.0);
     let wp = frequencies(&mp.m, &mp.k);
-    for (i, want) in wp.iter().take(6).enumerate() {
+    // The free rotor's rigid axial and torsional modes (round-off frequencies) are skipped.
+    for (i, want) in wp.iter().filter(|&&w| w > 1.0).take(6).enumerate() {
         let err = w
             .iter()
             .map(|v| (v - want).abs() / want)
@@ -362,17 +364,21 @@ fn blade_rows_in_files_are_checked() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("torsion"), "{e}");
-    // Out-of-plane blades are refused with a clear message.
-    let model = Model::from_toml_str(
-        &row("node = 4\ncount = 4\ndirection = \"out-of-plane\""),
-        "b",
-    )
-    .unwrap();
-    let rs = RotorSystem::assemble(&model).unwrap();
-    let e = BladedSystem::from_model(&model, &rs, 0.0)
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("out-of-plane") && e.contains("not"), "{e}");
+    // Out-of-plane and staggered blades build (they couple to z, rx, ry as well).
+    for extra in ["direction = \"out-of-plane\"", "stagger = 25.0"] {
+        let model =
+            Model::from_toml_str(&row(&format!("node = 4\ncount = 4\n{extra}")), "b").unwrap();
+        let rs = RotorSystem::assemble(&model).unwrap();
+        let sys = BladedSystem::from_model(&model, &rs, 0.0).unwrap();
+        assert!(sys.stages[0].tilt.is_some() && sys.stages[0].z.is_some());
+    }
+    // Stagger and direction together, or a stagger out of range, are refused.
+    let e = err(row(
+        "node = 4\ncount = 4\nstagger = 10.0\ndirection = \"in-plane\"",
+    ));
+    assert!(e.contains("stagger") && e.contains("direction"), "{e}");
+    let e = err(row("node = 4\ncount = 4\nstagger = 200.0"));
+    assert!(e.contains("stagger") && e.contains("180"), "{e}");
 }
 
 #[test]
@@ -411,4 +417,50 @@ fn lumped_files_are_checked() {
     assert_eq!(l.kb1, [1e7, 2e7]);
     assert_eq!(l.gravity, 9.81);
     assert!((l.blades.unwrap().angles[2] - 185f64.to_radians()).abs() < 1e-15);
+}
+
+#[test]
+fn staggered_blades_on_the_lumped_rotor_couple_only_through_u() {
+    use rotordyn::analysis::blade_alone::blade_modes;
+    use rotordyn::elements::blade::Direction;
+    use rotordyn::integrate::bladed::rotor_fixed_matrices;
+    // Stagger 0: w is uncoupled (no axial or tilt coordinates), so the frequencies are those
+    // of the in-plane system plus n copies of the clamped out-of-plane blade's.
+    let plain = conservative(3);
+    let mut st = plain.clone();
+    st.blades.as_mut().unwrap().stagger = Some(0.0);
+    let at_rest = |l: &LumpedModel| {
+        let sys = BladedSystem::from_lumped(l).unwrap();
+        let pm = sys.periodic_matrices(0.0, 0.0, 0.0);
+        frequencies(&pm.m, &pm.k)
+    };
+    let row = plain.blades.as_ref().unwrap();
+    let oop = blade_modes(&row.geometry, Direction::OutOfPlane, 0.0, 100).unwrap();
+    let mut want = at_rest(&plain);
+    for _ in 0..row.count() {
+        want.extend(&oop.frequencies_rad_s);
+    }
+    want.sort_by(f64::total_cmp);
+    let got = at_rest(&st);
+    assert_eq!(got.len(), want.len());
+    for (a, b) in got.iter().zip(&want) {
+        // Two eigen-solutions of the same uncoupled problem: round-off.
+        assert!((a - b).abs() < 1e-9 * b, "{a} vs {b}");
+    }
+    // Stagger 20°: u and w couple; the equations still come from a time-invariant Lagrangian
+    // in rotor-fixed coordinates (symmetric M_w, K_w, skew C_w, angle-independent).
+    st.blades.as_mut().unwrap().stagger = Some(20f64.to_radians());
+    let sys = BladedSystem::from_lumped(&st).unwrap();
+    let (m0, c0, k0) = rotor_fixed_matrices(&sys, &LUMPED_PAIRS, 1200.0, 0.0);
+    let asym = |a: &Mat<f64>, s: f64| (a - a.transpose() * s).norm_max() / a.norm_max();
+    assert!(asym(&m0, 1.0) < 1e-12 && asym(&k0, 1.0) < 1e-12 && asym(&c0, -1.0) < 1e-12);
+    let (m1, c1, k1) = rotor_fixed_matrices(&sys, &LUMPED_PAIRS, 1200.0, 1.1);
+    for (a, b) in [(&m1, &m0), (&c1, &c0), (&k1, &k0)] {
+        assert!((a - b).norm_max() < 1e-12 * b.norm_max());
+    }
+    // And the w DOFs do reach the hub: the rotor rows of M couple to them through u.
+    let off = sys.blade_offset(0, 0);
+    let b = &sys.stages[0].blades[0];
+    let w_tip = b.tip_translation().0 + 2;
+    assert!(sys.periodic_matrices(0.3, 0.0, 0.0).m[(2, off + w_tip)].abs() > 0.0);
 }

@@ -4,6 +4,8 @@
 //!
 //! With z = T(t) w: M̃ = TᵀMT, C̃ = Tᵀ(CT + 2MṪ), K̃ = Tᵀ(KT + CṪ + MT̈), evaluated at rotor
 //! angle 0 (any angle gives the same matrices; tested). See docs/theory/coleman-floquet.md.
+//! The transformation acts on each blade DOF alike, whatever the blade's node layout
+//! (one direction or staggered); the hub's tilts, like x and y, stay in the inertial frame.
 
 use faer::{c64, Mat};
 
@@ -81,6 +83,9 @@ pub fn applicable(sys: &BladedSystem) -> std::result::Result<(), String> {
                 && same(&b0.c, &b.c)
                 && vsame(&b0.p_n, &b.p_n)
                 && vsame(&b0.p_rn, &b.p_rn)
+                && vsame(&b0.p_w, &b.p_w)
+                && vsame(&b0.p_rw, &b.p_rw)
+                && b0.node_dofs == b.node_dofs
                 && (b0.mass - b.mass).abs() <= 1e-12 * b0.mass.abs()
                 && (b0.s1 - b.s1).abs() <= 1e-12 * b0.s1.abs()
                 && (b0.s2 - b.s2).abs() <= 1e-12 * b0.s2.abs();

@@ -22,8 +22,8 @@ use crate::elements::nonlinear::NonlinearElement;
 use crate::error::{Error, Result};
 use crate::integrate::bladed::{BladedTransient, LUMPED_PAIRS};
 use crate::integrate::{
-    dopri5, hht, DopriOptions, FeOptions, FeTransient, HhtOptions, OutputSpec, SecondOrderSystem,
-    SpeedProfile, Stats, TransientResult,
+    dopri5, hht, sdirk, DopriOptions, FeOptions, FeTransient, HhtOptions, OutputSpec, SdirkOptions,
+    SecondOrderSystem, SpeedProfile, Stats, TransientResult,
 };
 
 /// Integrator of a transient run.
@@ -33,14 +33,17 @@ pub enum Method {
     Dopri(DopriOptions),
     /// Implicit HHT-α with Newton iterations.
     Hht(HhtOptions),
+    /// Implicit L-stable 4th-order (E)SDIRK with Newton iterations.
+    Sdirk(SdirkOptions),
 }
 
 impl Method {
-    /// Short name, `dopri5` or `hht-alpha`.
+    /// Short name, `dopri5`, `hht-alpha` or `sdirk`.
     pub fn name(&self) -> &'static str {
         match self {
             Method::Dopri(_) => "dopri5",
             Method::Hht(_) => "hht-alpha",
+            Method::Sdirk(_) => "sdirk",
         }
     }
 }
@@ -351,6 +354,7 @@ pub fn integrate_chunked<S: SecondOrderSystem + ?Sized>(
         let r = match method {
             Method::Dopri(o) => dopri5(sys, t, &q, &v, &spec, o)?,
             Method::Hht(o) => hht(sys, t, &q, &v, &spec, o)?,
+            Method::Sdirk(o) => sdirk(sys, t, &q, &v, &spec, o)?,
         };
         for k in 0..r.len() {
             out.push_full(r.times[k], r.q_row(k), r.v_row(k));

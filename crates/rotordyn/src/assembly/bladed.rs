@@ -2,18 +2,21 @@
 //! the rotating (blade) frame, linearised about steady rotation.
 //!
 //! Coordinates z = [rotor (n_r); stage 0 blade 0; stage 0 blade 1; …; stage 1 blade 0; …],
-//! each blade with its clamped DOFs [w1, θ1, …]. Blade i of a stage sits at the hub angle
+//! each blade with its clamped DOFs (per node [u, θu], [w, θw] or, staggered, [u, θu, w, θw];
+//! see `ClampedBlade::node_dofs`). Blade i of a stage sits at the hub angle
 //! ϑ_i, so at rotor angle η(t) it points along θ_i = η + ϑ_i. The equations (derived in
 //! docs/theory/brsb-lumped-model.md, linear in all perturbations) are
 //! M(t) z̈ + C(t) ż + K(t) z = f(t), time-periodic unless transformed (Coleman).
 //! The rotor part (lumped or finite-element) comes in as constant matrices; the blades
-//! couple to the hub's lateral (x, y) and torsional (φ) coordinates.
+//! couple to the hub's lateral (x, y) and torsional (φ) coordinates through u, and, when the
+//! hub has them (finite-element disks), to its axial z and tilts (rx, ry) through w and as
+//! rigid bodies (docs/theory/blade-stagger.md).
 
 use faer::Mat;
 
-use crate::elements::blade::{BladeMatrices, Direction};
+use crate::elements::blade::{BladeDof, BladeMatrices, Direction};
 
-/// One blade clamped at its root: matrices over its free DOFs [w1, θ1, …, w_N, θ_N].
+/// One blade clamped at its root: matrices over the DOFs of its free nodes 1…N.
 #[derive(Debug, Clone)]
 pub struct ClampedBlade {
     /// Consistent mass M_b.
@@ -26,10 +29,18 @@ pub struct ClampedBlade {
     pub ms: Mat<f64>,
     /// Structural damping matrix of the blade (rotating frame), N·s/m.
     pub c: Mat<f64>,
-    /// P(N) = ∫ρA N_w dx over the free DOFs, kg.
+    /// P(N) = ∫ρA N_u dx of the in-plane deflection over the free DOFs, kg.
     pub p_n: Vec<f64>,
-    /// P(rN) = ∫ρA (R_d + x) N_w dx over the free DOFs, kg·m.
+    /// P(rN) = ∫ρA (R_d + x) N_u dx over the free DOFs, kg·m.
     pub p_rn: Vec<f64>,
+    /// ∫ρA N_w dx of the out-of-plane deflection over the free DOFs, kg.
+    pub p_w: Vec<f64>,
+    /// ∫ρA (R_d + x) N_w dx over the free DOFs, kg·m.
+    pub p_rw: Vec<f64>,
+    /// The DOFs of each node, in order ([u, θu], [w, θw] or [u, θu, w, θw]).
+    pub node_dofs: Vec<BladeDof>,
+    /// Stagger angle β, rad, of a blade bending in both directions (`None`: one direction).
+    pub stagger: Option<f64>,
     /// Blade mass m_b, kg.
     pub mass: f64,
     /// S1 = ∫ρA r dx, kg·m.
@@ -44,16 +55,21 @@ impl ClampedBlade {
     /// Clamps `b` at its root, with stiffness-proportional and mass-proportional damping
     /// C = alpha M + beta K (rotating frame).
     pub fn from_matrices(b: &BladeMatrices, alpha: f64, beta: f64) -> ClampedBlade {
-        let m = BladeMatrices::clamp(&b.m);
-        let k = BladeMatrices::clamp(&b.k);
+        let m = b.clamp_root(&b.m);
+        let k = b.clamp_root(&b.k);
         let n = m.nrows();
         let c = Mat::from_fn(n, n, |i, j| alpha * m[(i, j)] + beta * k[(i, j)]);
+        let r = b.node_dofs.len();
         ClampedBlade {
-            kg: BladeMatrices::clamp(&b.kg),
-            ms: BladeMatrices::clamp(&b.ms),
+            kg: b.clamp_root(&b.kg),
+            ms: b.clamp_root(&b.ms),
             c,
-            p_n: b.p_n[2..].to_vec(),
-            p_rn: b.p_rn[2..].to_vec(),
+            p_n: b.p_n[r..].to_vec(),
+            p_rn: b.p_rn[r..].to_vec(),
+            p_w: b.p_w[r..].to_vec(),
+            p_rw: b.p_rw[r..].to_vec(),
+            node_dofs: b.node_dofs.clone(),
+            stagger: b.stagger,
             mass: b.mass,
             s1: b.s1,
             s2: b.s2,
@@ -66,6 +82,26 @@ impl ClampedBlade {
     /// Number of free DOFs.
     pub fn n(&self) -> usize {
         self.m.nrows()
+    }
+
+    /// Local index of DOF `d` of free node `node` (0 = first free node), if the blade has it.
+    pub fn dof(&self, node: usize, d: BladeDof) -> Option<usize> {
+        let nd = self.node_dofs.len();
+        self.node_dofs
+            .iter()
+            .position(|&x| x == d)
+            .map(|s| node * nd + s)
+            .filter(|&i| i < self.n())
+    }
+
+    /// Local index of the tip's translation and whether it is in the plane of rotation: u
+    /// for in-plane and staggered blades, w for out-of-plane ones.
+    pub fn tip_translation(&self) -> (usize, bool) {
+        let last = self.x.len().saturating_sub(1);
+        match self.dof(last, BladeDof::U) {
+            Some(i) => (i, true),
+            None => (self.dof(last, BladeDof::W).unwrap_or(0), false),
+        }
     }
 }
 
@@ -80,11 +116,18 @@ pub struct BladeStage {
     pub y: usize,
     /// Rotor coordinate of the hub's torsion φ.
     pub phi: usize,
+    /// Rotor coordinate of the hub's axial displacement z (finite-element disk with the
+    /// axial DOFs on), coupled to w and to the blades' mass.
+    pub z: Option<usize>,
+    /// Rotor coordinates (rx, ry) of the hub's tilts (finite-element disk), coupled to w and
+    /// to the blades' rigid tilt inertia.
+    pub tilt: Option<(usize, usize)>,
     /// Hub angle ϑ_i of each blade, rad.
     pub angles: Vec<f64>,
     /// Each blade (identical, or mistuned), same DOF count.
     pub blades: Vec<ClampedBlade>,
-    /// Bending direction (only in-plane bending couples to x, y, φ).
+    /// Bending direction of one-direction blades (`InPlane` for staggered blades, which bend
+    /// in both; see `ClampedBlade::node_dofs`).
     pub direction: Direction,
 }
 
@@ -172,6 +215,22 @@ impl BladedSystem {
         off
     }
 
+    /// Deflection of blade `blade` of stage `stage` in a state `z` (length n): for each free
+    /// node, (distance from the root, in-plane, out-of-plane displacement), blade frame.
+    pub fn blade_deflection<T: Copy + Default>(
+        &self,
+        stage: usize,
+        blade: usize,
+        z: &[T],
+    ) -> Vec<(f64, T, T)> {
+        let bl = &self.stages[stage].blades[blade];
+        let off = self.blade_offset(stage, blade);
+        let get = |k: usize, d: BladeDof| bl.dof(k, d).map(|i| z[off + i]).unwrap_or_default();
+        (0..bl.x.len())
+            .map(|k| (bl.x[k], get(k, BladeDof::U), get(k, BladeDof::W)))
+            .collect()
+    }
+
     /// Name of coordinate `i`.
     pub fn dof_name(&self, i: usize) -> String {
         if i < self.n_rotor() {
@@ -183,8 +242,9 @@ impl BladedSystem {
                 let nb = st.blades[b].n();
                 if i >= off && i < off + nb {
                     let local = i - off;
-                    let what = if local % 2 == 0 { "w" } else { "theta" };
-                    return format!("{} blade {} {}{}", st.label, b + 1, what, local / 2 + 1);
+                    let nd = st.blades[b].node_dofs.len();
+                    let what = st.blades[b].node_dofs[local % nd].name();
+                    return format!("{} blade {} {}{}", st.label, b + 1, what, local / nd + 1);
                 }
             }
         }
@@ -267,9 +327,7 @@ impl BladedSystem {
                         k[(off + a, off + b)] = bl.k[(a, b)] + w2 * (bl.kg[(a, b)] - bl.ms[(a, b)]);
                     }
                 }
-                if st.direction != Direction::InPlane {
-                    continue;
-                }
+                // In-plane deflection u (zero vectors for out-of-plane blades).
                 for a in 0..nb {
                     let (pn, prn) = (bl.p_n[a], bl.p_rn[a]);
                     let q = off + a;
@@ -285,6 +343,30 @@ impl BladedSystem {
                     k[(y, q)] -= (al * s + w2 * co) * pn;
                     k[(q, p)] -= g * s * pn;
                     k[(p, q)] -= g * s * pn;
+                }
+                // Axial hub motion: the blade mass and the out-of-plane deflection w.
+                if let Some(zi) = st.z {
+                    m[(zi, zi)] += bl.mass;
+                    for a in 0..nb {
+                        m[(zi, off + a)] += bl.p_w[a];
+                        m[(off + a, zi)] += bl.p_w[a];
+                    }
+                }
+                if let Some((rx, ry)) = st.tilt {
+                    tilt_rigid(m, c, k, (rx, ry, st.z), bl, th, (w, al));
+                    // Root line tilt τ = rx sin θ − ry cos θ drives w by r τ̈ (no Ω² term
+                    // in the blade's equation: it spins about the tilted hub axis).
+                    for a in 0..nb {
+                        let (prw, q) = (bl.p_rw[a], off + a);
+                        m[(rx, q)] += s * prw;
+                        m[(q, rx)] += s * prw;
+                        m[(ry, q)] -= co * prw;
+                        m[(q, ry)] -= co * prw;
+                        c[(q, rx)] += 2.0 * w * co * prw;
+                        c[(q, ry)] += 2.0 * w * s * prw;
+                        k[(rx, q)] += (w2 * s - al * co) * prw;
+                        k[(ry, q)] -= (w2 * co + al * s) * prw;
+                    }
                 }
             }
         }
@@ -324,14 +406,48 @@ impl BladedSystem {
                 let th = angle + st.angles[bi];
                 f[st.y] -= g * bl.mass;
                 rigid(f, (st.x, st.y, st.phi), bl.s1, bl.s2, th);
-                if st.direction != Direction::InPlane {
-                    continue;
-                }
                 let co = th.cos();
                 for a in 0..bl.n() {
                     f[off + a] -= al * bl.p_rn[a] + g * co * bl.p_n[a];
                 }
             }
         }
+    }
+}
+
+/// The blade `bl` at blade angle `th` as a rigid body on a tilting hub (tilts rx, ry, axial z
+/// if present), at speed and acceleration `(w, al)`: its diametral inertia S2 e eᵀ with
+/// e = (sin θ, −cos θ), the gyroscopic couple of its polar inertia S2 (the disk's convention,
+/// G(rx, ry) = +S2, Ω̇ term in K(rx, ry)) and the S1 coupling of z with the tilt τ = eᵀ(rx, ry).
+fn tilt_rigid(
+    m: &mut Mat<f64>,
+    c: &mut Mat<f64>,
+    k: &mut Mat<f64>,
+    (rx, ry, z): (usize, usize, Option<usize>),
+    bl: &ClampedBlade,
+    th: f64,
+    (w, al): (f64, f64),
+) {
+    let (s, co) = th.sin_cos();
+    let (s1, s2) = (bl.s1, bl.s2);
+    m[(rx, rx)] += s2 * s * s;
+    m[(rx, ry)] -= s2 * s * co;
+    m[(ry, rx)] -= s2 * s * co;
+    m[(ry, ry)] += s2 * co * co;
+    // Ṁ + B − Bᵀ: the periodic part Ω dM/dθ and the gyroscopic couple.
+    c[(rx, rx)] += 2.0 * w * s2 * s * co;
+    c[(rx, ry)] += w * s2 * (s * s - co * co) + w * s2;
+    c[(ry, rx)] += w * s2 * (s * s - co * co) - w * s2;
+    c[(ry, ry)] -= 2.0 * w * s2 * s * co;
+    k[(rx, ry)] += al * s2;
+    if let Some(z) = z {
+        m[(z, rx)] += s1 * s;
+        m[(rx, z)] += s1 * s;
+        m[(z, ry)] -= s1 * co;
+        m[(ry, z)] -= s1 * co;
+        c[(z, rx)] += 2.0 * w * s1 * co;
+        c[(z, ry)] += 2.0 * w * s1 * s;
+        k[(z, rx)] += s1 * (al * co - w * w * s);
+        k[(z, ry)] += s1 * (al * s + w * w * co);
     }
 }

@@ -5,7 +5,7 @@ use faer::Mat;
 
 use super::bladed::{BladeStage, BladedSystem, ClampedBlade, Eccentricity};
 use super::{Dof, RotorSystem};
-use crate::elements::blade::{blade_matrices, Direction};
+use crate::elements::blade::{blade_matrices, staggered_blade_matrices, BladeGeometry};
 use crate::error::{Error, Result};
 use crate::model::blades::BladeRow;
 use crate::model::lumped::LumpedModel;
@@ -23,35 +23,44 @@ pub const LUMPED_PHI: usize = 4;
 
 /// Clamped blade matrices of every blade of `row` (computed once when the row is tuned).
 pub fn clamped_blades(row: &BladeRow) -> Result<Vec<ClampedBlade>> {
+    let matrices = |g: &BladeGeometry| match row.stagger {
+        Some(beta) => staggered_blade_matrices(g, beta),
+        None => blade_matrices(g, row.direction),
+    };
     let tuned = row
         .e_factors
         .iter()
         .chain(&row.mass_factors)
         .all(|&f| f == 1.0);
     if tuned {
-        let bm = blade_matrices(&row.geometry, row.direction)?;
+        let bm = matrices(&row.geometry)?;
         let b = ClampedBlade::from_matrices(&bm, row.alpha, row.beta);
         return Ok(vec![b; row.count()]);
     }
     (0..row.count())
         .map(|i| {
-            let bm = blade_matrices(&row.blade_geometry(i), row.direction)?;
+            let bm = matrices(&row.blade_geometry(i))?;
             Ok(ClampedBlade::from_matrices(&bm, row.alpha, row.beta))
         })
         .collect()
 }
 
-/// A stage for `row` on the hub coordinates (x, y, φ).
+/// A stage for `row` on the hub coordinates (x, y, φ), with the hub's axial z and tilts
+/// (rx, ry) when it has them.
 pub fn stage(
     row: &BladeRow,
     label: &str,
     (x, y, phi): (usize, usize, usize),
+    z: Option<usize>,
+    tilt: Option<(usize, usize)>,
 ) -> Result<BladeStage> {
     Ok(BladeStage {
         label: label.to_string(),
         x,
         y,
         phi,
+        z,
+        tilt,
         angles: row.angles.clone(),
         blades: clamped_blades(row)?,
         direction: row.direction,
@@ -113,7 +122,7 @@ impl BladedSystem {
             vec![]
         };
         let stages = match &l.blades {
-            Some(row) => vec![stage(row, &row.tag, (x2, y2, p))?],
+            Some(row) => vec![stage(row, &row.tag, (x2, y2, p), None, None)?],
             None => vec![],
         };
         Ok(BladedSystem {
@@ -131,7 +140,8 @@ impl BladedSystem {
     }
 
     /// Blade rows of `model` on the disk nodes of its finite-element rotor `sys`, with the
-    /// rotor matrices (bearings included) evaluated at `speed` (rad/s). No gravity.
+    /// rotor matrices (bearings included) evaluated at `speed` (rad/s). No gravity. The
+    /// blades couple to the node's x, y, torsion rz, tilts rx, ry and (when on) axial z.
     pub fn from_model(model: &Model, sys: &RotorSystem, speed: f64) -> Result<BladedSystem> {
         if model.blades.is_empty() {
             return Err(Error::invalid(
@@ -156,16 +166,6 @@ impl BladedSystem {
         let mut stages = Vec::new();
         for (i, set) in model.blades.iter().enumerate() {
             let loc = format!("{}: blades {i} '{}'", model.name, set.row.tag);
-            if set.row.direction == Direction::OutOfPlane {
-                return Err(Error::invalid(
-                    &loc,
-                    "direction",
-                    "out-of-plane",
-                    "coupling of out-of-plane blades to the rotor's axial and tilt DOFs is not \
-                     implemented yet: use in-plane blades (analyse out-of-plane blades alone \
-                     with `rotordyn blade`)",
-                ));
-            }
             let get = |d: Dof, what: &str| {
                 dofs.get(set.node, d).ok_or_else(|| {
                     Error::invalid(
@@ -173,8 +173,8 @@ impl BladedSystem {
                         "node",
                         set.node,
                         format!(
-                            "blades couple to the disk's x, y and torsion (rz) DOFs, but {what} \
-                             is switched off in [dofs]"
+                            "blades couple to the disk's x, y, rx, ry (lateral) and torsion \
+                             (rz) DOFs, but {what} is switched off in [dofs]"
                         ),
                     )
                 })
@@ -182,8 +182,11 @@ impl BladedSystem {
             let x = get(Dof::X, "lateral")?;
             let y = get(Dof::Y, "lateral")?;
             let p = get(Dof::Rz, "torsion")?;
+            let tilt = (get(Dof::Rx, "lateral")?, get(Dof::Ry, "lateral")?);
+            // The axial DOF is optional: without it the hub does not move axially.
+            let z = dofs.get(set.node, Dof::Z);
             let label = format!("{} (node {})", set.row.tag, set.node);
-            stages.push(stage(&set.row, &label, (x, y, p))?);
+            stages.push(stage(&set.row, &label, (x, y, p), z, Some(tilt))?);
         }
         Ok(BladedSystem {
             m: sm.m,

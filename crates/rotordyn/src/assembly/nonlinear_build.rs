@@ -135,7 +135,12 @@ pub fn build_blade_rubs(
                     )));
                 }
                 let tip = BladeTip {
-                    dofs: [st.x, st.y, st.phi, sys.blade_offset(s, b) + n - 2],
+                    dofs: [
+                        st.x,
+                        st.y,
+                        st.phi,
+                        sys.blade_offset(s, b) + bl.tip_translation().0,
+                    ],
                     hub_angle: st.angles[b],
                     tip_radius: rt,
                     in_plane: st.direction == Direction::InPlane,

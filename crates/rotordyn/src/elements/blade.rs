@@ -6,7 +6,11 @@
 //! M q̈ + [K + Ω²(K_G − M_s)] q = Q, with M the consistent mass, K the bending and shear
 //! stiffness, K_G = ∫T̂ N_w'ᵀN_w' the centrifugal stiffening and M_s the spin softening
 //! (translational mass in the plane of rotation, rotary inertia out of it).
-//! See docs/theory/blade.md.
+//! See docs/theory/blade.md; the staggered blade bending in both directions is in
+//! [`staggered`] (docs/theory/blade-stagger.md).
+
+mod staggered;
+pub use staggered::staggered_blade_matrices;
 
 use faer::Mat;
 use serde::{Deserialize, Serialize};
@@ -23,6 +27,32 @@ pub enum Direction {
     InPlane,
     /// Along the spin axis (flapwise): the thickness h is the bending depth.
     OutOfPlane,
+}
+
+/// What one blade DOF of a node is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BladeDof {
+    /// In-plane (tangential) deflection u.
+    U,
+    /// Section rotation of the in-plane bending, θu (= u' without shear).
+    ThetaU,
+    /// Out-of-plane (axial) deflection w.
+    W,
+    /// Section rotation of the out-of-plane bending, θw (= w' without shear).
+    ThetaW,
+}
+
+impl BladeDof {
+    /// Short name used in DOF names (`u`, `theta_u`, `w`, `theta_w`).
+    pub fn name(self) -> &'static str {
+        match self {
+            BladeDof::U => "u",
+            BladeDof::ThetaU => "theta_u",
+            BladeDof::W => "w",
+            BladeDof::ThetaW => "theta_w",
+        }
+    }
 }
 
 /// Geometry and material of one blade.
@@ -189,11 +219,16 @@ impl BladeGeometry {
     }
 }
 
-/// Matrices of the whole blade over the DOFs [w0, θ0, w1, θ1, …] (root node 0 included).
+/// Matrices of the whole blade over the DOFs of its nodes, root node 0 included: per node
+/// [u, θu] (in-plane), [w, θw] (out-of-plane) or [u, θu, w, θw] (staggered), see `node_dofs`.
 #[derive(Debug, Clone)]
 pub struct BladeMatrices {
-    /// Bending direction.
+    /// Bending direction (`InPlane` for a staggered blade, which bends in both).
     pub direction: Direction,
+    /// Stagger angle β, rad, of a blade bending in both directions (`None`: one direction).
+    pub stagger: Option<f64>,
+    /// The DOFs of each node, in order.
+    pub node_dofs: Vec<BladeDof>,
     /// Consistent mass M_b (translational plus rotary inertia).
     pub m: Mat<f64>,
     /// Bending (and shear) stiffness K_b.
@@ -202,10 +237,14 @@ pub struct BladeMatrices {
     pub kg: Mat<f64>,
     /// Spin softening M_s per unit Ω² (enters as −Ω²M_s).
     pub ms: Mat<f64>,
-    /// P(N) = ∫ρA N_w dx, kg.
+    /// P(N) = ∫ρA N_u dx of the in-plane deflection u, kg (zero for out-of-plane blades).
     pub p_n: Vec<f64>,
-    /// P(rN) = ∫ρA (R_d + x) N_w dx, kg·m.
+    /// P(rN) = ∫ρA (R_d + x) N_u dx, kg·m.
     pub p_rn: Vec<f64>,
+    /// ∫ρA N_w dx of the out-of-plane deflection w, kg (zero for in-plane blades).
+    pub p_w: Vec<f64>,
+    /// ∫ρA (R_d + x) N_w dx, kg·m.
+    pub p_rw: Vec<f64>,
     /// Blade mass m_b = ∫ρA dx, kg.
     pub mass: f64,
     /// First moment S1 = ∫ρA (R_d + x) dx about the spin axis, kg·m.
@@ -231,11 +270,32 @@ impl BladeMatrices {
         })
     }
 
-    /// A matrix with the root DOFs (w0, θ0) removed: the clamped blade.
+    /// A matrix of a one-direction blade with its root DOFs (w0, θ0) removed.
     pub fn clamp(a: &Mat<f64>) -> Mat<f64> {
-        let n = a.nrows() - 2;
-        Mat::from_fn(n, n, |i, j| a[(i + 2, j + 2)])
+        Self::clamp_first(a, 2)
     }
+
+    /// A matrix of this blade with the root node's DOFs removed: the clamped blade.
+    pub fn clamp_root(&self, a: &Mat<f64>) -> Mat<f64> {
+        Self::clamp_first(a, self.node_dofs.len())
+    }
+
+    /// `a` without its first `k` rows and columns.
+    fn clamp_first(a: &Mat<f64>, k: usize) -> Mat<f64> {
+        let n = a.nrows() - k;
+        Mat::from_fn(n, n, |i, j| a[(i + k, j + k)])
+    }
+}
+
+/// Shear parameter φ = 12EI/(κGAl²) of the element [x0, x0 + le] bending in `dir`, from its
+/// mean section (0 without shear), as for the shaft.
+fn shear_parameter(geo: &BladeGeometry, x0: f64, le: f64, dir: Direction) -> f64 {
+    if !geo.shear {
+        return 0.0;
+    }
+    let (a, b) = (geo.section(x0, dir), geo.section(x0 + le, dir));
+    12.0 * geo.e * 0.5 * (a.inertia + b.inertia)
+        / (geo.shear_coefficient() * geo.g * 0.5 * (a.area + b.area) * le * le)
 }
 
 /// Assembles the blade's matrices for bending in `dir` (root DOFs kept).
@@ -254,14 +314,7 @@ pub fn blade_matrices(geo: &BladeGeometry, dir: Direction) -> Result<BladeMatric
     let (mut mass, mut s1, mut s2) = (0.0, 0.0, 0.0);
     for e in 0..ne {
         let x0 = e as f64 * le;
-        // Shear parameter φ = 12EI/(κGAl²) of the element's mean section, as for the shaft.
-        let phi = if geo.shear {
-            let (a, b) = (geo.section(x0, dir), geo.section(x0 + le, dir));
-            12.0 * geo.e * 0.5 * (a.inertia + b.inertia)
-                / (kappa * geo.g * 0.5 * (a.area + b.area) * le * le)
-        } else {
-            0.0
-        };
+        let phi = shear_parameter(geo, x0, le, dir);
         let off = 2 * e;
         // Six-point Gauss is exact here: the integrands are polynomials of degree ≤ 8.
         for (xi, wq) in gauss6() {
@@ -309,14 +362,36 @@ pub fn blade_matrices(geo: &BladeGeometry, dir: Direction) -> Result<BladeMatric
             }
         }
     }
+    // The coupling integrals belong to the deflection's direction.
+    let zero = vec![0.0; n];
+    let (p_n, p_rn, p_w, p_rw, node_dofs) = match dir {
+        Direction::InPlane => (
+            p_n,
+            p_rn,
+            zero.clone(),
+            zero,
+            vec![BladeDof::U, BladeDof::ThetaU],
+        ),
+        Direction::OutOfPlane => (
+            zero.clone(),
+            zero,
+            p_n,
+            p_rn,
+            vec![BladeDof::W, BladeDof::ThetaW],
+        ),
+    };
     Ok(BladeMatrices {
         direction: dir,
+        stagger: None,
+        node_dofs,
         m,
         k,
         kg,
         ms,
         p_n,
         p_rn,
+        p_w,
+        p_rw,
         mass,
         s1,
         s2,

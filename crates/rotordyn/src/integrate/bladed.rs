@@ -4,6 +4,14 @@
 //! The equations are M(t) z̈ + C(t) ż + K(t) z = f(t) + f_nl(t, z, ż) with the time-periodic
 //! matrices of [`BladedSystem::periodic_matrices_into`] evaluated at the rotor angle η(t),
 //! speed Ω(t) and acceleration Ω̇(t). See docs/theory/brsb-lumped-model.md.
+//!
+//! The blade blocks of M(t) are constant and couple only to the rotor coordinates, so the
+//! mass solves and Newton solves go through the Schur complement on the rotor block
+//! ([`schur`]; blade mass blocks factorised once), and the products with C(t), K(t) and
+//! M(t) skip the zero blade–blade blocks. A system without that pattern (checked at
+//! construction) falls back to dense LU. At constant speed the entries that vary with the
+//! rotor angle are evaluated from their Fourier coefficients ([`harmonic`]) instead of
+//! re-assembling the matrices.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
@@ -15,6 +23,13 @@ use crate::assembly::bladed::{BladedSystem, PeriodicMatrices};
 use crate::elements::nonlinear::{NlInput, NlOutput, NonlinearElement};
 use crate::error::{Error, Result};
 
+mod harmonic;
+mod jacobi;
+mod schur;
+use harmonic::Harmonic;
+pub use jacobi::{jacobi_integral, rotor_fixed_matrices};
+use schur::{ArrowLu, Layout};
+
 /// The lateral (x, y) coordinate pairs of the lumped rotor D = {x1, y1, x2, y2, φ, x3, y3}.
 pub const LUMPED_PAIRS: [(usize, usize); 3] = [(0, 1), (2, 3), (5, 6)];
 
@@ -25,12 +40,31 @@ pub struct BladedTransient {
     nonlinear: Vec<Box<dyn NonlinearElement>>,
     pm: PeriodicMatrices,
     f: Vec<f64>,
+    /// Fourier coefficients of the angle-dependent entries (constant speed only).
+    harmonic: Option<Harmonic>,
+    /// f(t) alone at `assembled_t` (the time of the matrices in `pm`).
+    f0: Vec<f64>,
+    assembled_t: f64,
+    /// Time of the mass factorisation in `mass`.
+    mass_t: f64,
     lu: Mat<f64>,
     rhs: Mat<f64>,
     perm: Vec<usize>,
     perm_inv: Vec<usize>,
     stack: MemBuffer,
     factored: bool,
+    /// Per column j, the rows beyond the rotor rows that may be nonzero in M, C, K.
+    rows: Vec<(usize, usize)>,
+    /// (column, first row, end row) runs that hold every entry of M, C, K that can be
+    /// nonzero (the pattern of two arbitrary instants, gaps of ≤ 2 rows merged): the
+    /// products loop over these.
+    runs: Vec<(usize, usize, usize)>,
+    /// Schur-complement mass solver (blade blocks factorised once), if M has the pattern.
+    mass: Option<ArrowLu>,
+    /// Schur-complement Newton solver, if the nonlinear elements keep the pattern.
+    newton: Option<ArrowLu>,
+    /// The last `factor_newton` went through `newton` (else through the dense LU).
+    newton_arrow: bool,
     // Gather/scatter buffers of the nonlinear elements (largest element size).
     nl_q: Vec<f64>,
     nl_v: Vec<f64>,
@@ -67,21 +101,78 @@ impl BladedTransient {
             }
         }
         let big = nonlinear.iter().map(|e| e.dofs().len()).max().unwrap_or(0);
+        // The arrow pattern, checked on two arbitrary instants (inter-blade entries zero,
+        // blade mass blocks constant).
+        let layout = Layout::of(&sys);
+        let p1 = sys.periodic_matrices(0.7137, 123.4, 7.7);
+        let p2 = sys.periodic_matrices(2.3, 456.0, -3.1);
+        let arrow = layout.n() == n
+            && layout.is_arrow(&p1)
+            && layout.is_arrow(&p2)
+            && layout.same_blade_blocks(&p1.m, &p2.m);
+        let nr = sys.n_rotor();
+        let rows = if arrow {
+            layout.column_rows()
+        } else {
+            vec![(nr, n); n]
+        };
+        let runs = nonzero_runs(&p1, &p2, &rows, nr);
+        let mass = if arrow {
+            let mut lu = ArrowLu::new(&layout);
+            lu.factor(&p1.m, true).map_err(|(i, p)| Error::Diverged {
+                time: 0.0,
+                dof: sys.dof_name(i),
+                value: p,
+                reason: "singular mass matrix".into(),
+            })?;
+            Some(lu)
+        } else {
+            None
+        };
+        // Newton matrices keep the pattern unless an element couples two blades.
+        let within_one_blade = |d: &[usize]| {
+            let mut b = d.iter().filter_map(|&i| layout.block_of(i));
+            let first = b.next();
+            b.all(|x| Some(x) == first)
+        };
+        let newton = (arrow && nonlinear.iter().all(|e| within_one_blade(e.dofs())))
+            .then(|| ArrowLu::new(&layout));
         let req = factor::lu_in_place_scratch::<usize, f64>(n, n, Par::Seq, Default::default())
             .or(solve::solve_in_place_scratch::<usize, f64>(n, 1, Par::Seq));
+        let fit = match speed {
+            SpeedProfile::Constant(w) => Harmonic::fit(&sys, w),
+            SpeedProfile::Linear { .. } => None,
+        };
+        let (harmonic, pm, f0) = match fit {
+            Some((h, pm, f)) => (Some(h), pm, f),
+            None => (
+                None,
+                PeriodicMatrices {
+                    m: Mat::zeros(n, n),
+                    c: Mat::zeros(n, n),
+                    k: Mat::zeros(n, n),
+                },
+                vec![0.0; n],
+            ),
+        };
         Ok(BladedTransient {
-            pm: PeriodicMatrices {
-                m: Mat::zeros(n, n),
-                c: Mat::zeros(n, n),
-                k: Mat::zeros(n, n),
-            },
+            pm,
+            harmonic,
             f: vec![0.0; n],
+            f0,
+            assembled_t: f64::NAN,
+            mass_t: f64::NAN,
             lu: Mat::zeros(n, n),
             rhs: Mat::zeros(n, 1),
             perm: vec![0; n],
             perm_inv: vec![0; n],
             stack: MemBuffer::new(req),
             factored: false,
+            rows,
+            runs,
+            mass,
+            newton,
+            newton_arrow: false,
             nl_q: vec![0.0; big],
             nl_v: vec![0.0; big],
             nl_f: vec![0.0; big],
@@ -91,6 +182,29 @@ impl BladedTransient {
             speed,
             nonlinear,
         })
+    }
+
+    /// Drops the Schur-complement solvers (dense LU and full products), for tests.
+    #[cfg(test)]
+    fn force_dense(&mut self) {
+        let (nr, n) = (self.sys.n_rotor(), self.f.len());
+        self.harmonic = None;
+        self.assembled_t = f64::NAN;
+        self.rows = vec![(nr, n); n];
+        self.runs = (0..n).map(|j| (j, 0, n)).collect();
+        self.mass = None;
+        self.newton = None;
+    }
+
+    /// Whether the mass and Newton solves use the Schur complement on the rotor block.
+    pub fn uses_schur(&self) -> (bool, bool) {
+        (self.mass.is_some(), self.newton.is_some())
+    }
+
+    /// Number of matrix and forcing entries evaluated per call from their Fourier
+    /// coefficients in the rotor angle (`None`: the matrices are assembled directly).
+    pub fn angle_dependent_entries(&self) -> Option<usize> {
+        self.harmonic.as_ref().map(|h| h.len())
     }
 
     /// The wrapped system.
@@ -103,15 +217,26 @@ impl BladedTransient {
         self.speed
     }
 
-    /// Matrices and forcing at time `t` into the work buffers.
+    /// Matrices and forcing at time `t` into the work buffers (`self.f` = f(t)). They
+    /// depend on t only, so repeated calls at the same t (Newton iterations of one stage)
+    /// reuse the last assembly.
     fn assemble(&mut self, t: f64) {
-        let (eta, w, al) = (
-            self.speed.angle(t),
-            self.speed.speed(t),
-            self.speed.accel(t),
-        );
-        self.sys.periodic_matrices_into(eta, w, al, &mut self.pm);
-        self.sys.forcing_into(eta, w, al, &mut self.f);
+        if t.to_bits() != self.assembled_t.to_bits() {
+            let (eta, w, al) = (
+                self.speed.angle(t),
+                self.speed.speed(t),
+                self.speed.accel(t),
+            );
+            match &mut self.harmonic {
+                Some(h) => h.eval_into(eta, &mut self.pm, &mut self.f0),
+                None => {
+                    self.sys.periodic_matrices_into(eta, w, al, &mut self.pm);
+                    self.sys.forcing_into(eta, w, al, &mut self.f0);
+                }
+            }
+            self.assembled_t = t;
+        }
+        self.f.copy_from_slice(&self.f0);
     }
 
     /// Adds the nonlinear forces into `self.f` and, with `jac = Some((cv, cq))`, subtracts
@@ -153,16 +278,42 @@ impl BladedTransient {
         }
     }
 
-    /// F = f − C v − K q (+ f_nl, already in `self.f`) into `self.f`.
+    /// F = f − C v − K q (+ f_nl, already in `self.f`) into `self.f`, column by column
+    /// over the rows that may be nonzero.
     fn subtract_linear(&mut self, q: &[f64], v: &[f64]) {
-        let n = self.f.len();
-        let (c, k) = (&self.pm.c, &self.pm.k);
-        for i in 0..n {
-            let mut s = 0.0;
-            for j in 0..n {
-                s += c[(i, j)] * v[j] + k[(i, j)] * q[j];
+        let (c, k, f) = (&self.pm.c, &self.pm.k, &mut self.f);
+        for &(j, lo, hi) in &self.runs {
+            let (vj, qj) = (v[j], q[j]);
+            let (cj, kj) = (&c.col_as_slice(j)[lo..hi], &k.col_as_slice(j)[lo..hi]);
+            for ((x, &cc), &kk) in f[lo..hi].iter_mut().zip(cj).zip(kj) {
+                *x -= cc * vj + kk * qj;
             }
-            self.f[i] -= s;
+        }
+    }
+
+    /// r = M a + C v + K q − `self.f` in one pass over the columns.
+    fn residual_products(&self, q: &[f64], v: &[f64], a: &[f64], r: &mut [f64]) {
+        for (x, &f) in r.iter_mut().zip(&self.f) {
+            *x = -f;
+        }
+        let pm = &self.pm;
+        for &(j, lo, hi) in &self.runs {
+            let (aj, vj, qj) = (a[j], v[j], q[j]);
+            let mj = &pm.m.col_as_slice(j)[lo..hi];
+            let (cj, kj) = (&pm.c.col_as_slice(j)[lo..hi], &pm.k.col_as_slice(j)[lo..hi]);
+            for (x, ((&mm, &cc), &kk)) in r[lo..hi].iter_mut().zip(mj.iter().zip(cj).zip(kj)) {
+                *x += mm * aj + cc * vj + kk * qj;
+            }
+        }
+    }
+
+    /// Error for a zero or non-finite pivot `p` at coordinate `i` at time `t`.
+    fn singular(&self, t: f64, (i, p): (usize, f64)) -> Error {
+        Error::Diverged {
+            time: t,
+            dof: self.sys.dof_name(i),
+            value: p,
+            reason: "singular or non-finite system matrix".into(),
         }
     }
 
@@ -231,24 +382,27 @@ impl SecondOrderSystem for BladedTransient {
         self.assemble(t);
         self.add_nonlinear(t, q, v, None);
         self.subtract_linear(q, v);
+        a.copy_from_slice(&self.f);
+        if let Some(lu) = &mut self.mass {
+            if t.to_bits() != self.mass_t.to_bits() {
+                self.mass_t = f64::NAN;
+                if let Err(e) = lu.factor(&self.pm.m, false) {
+                    return Err(self.singular(t, e));
+                }
+                self.mass_t = t;
+            }
+            lu.solve(a);
+            return Ok(());
+        }
         self.lu.copy_from(&self.pm.m);
         self.factor(t)?;
-        a.copy_from_slice(&self.f);
         self.solve(a)
     }
 
     fn residual(&mut self, t: f64, q: &[f64], v: &[f64], a: &[f64], r: &mut [f64]) -> Result<()> {
         self.assemble(t);
         self.add_nonlinear(t, q, v, None);
-        self.subtract_linear(q, v);
-        let n = r.len();
-        for i in 0..n {
-            let mut s = 0.0;
-            for j in 0..n {
-                s += self.pm.m[(i, j)] * a[j];
-            }
-            r[i] = s - self.f[i];
-        }
+        self.residual_products(q, v, a, r);
         Ok(())
     }
 
@@ -263,19 +417,44 @@ impl SecondOrderSystem for BladedTransient {
         cq: f64,
     ) -> Result<()> {
         self.assemble(t);
-        let n = self.f.len();
+        let (n, nr) = (self.f.len(), self.sys.n_rotor());
+        // With the Schur solver only the rotor rows and own blocks are read (and written).
+        let arrow = self.newton.is_some();
         for j in 0..n {
-            for i in 0..n {
-                self.lu[(i, j)] =
-                    ca * self.pm.m[(i, j)] + cv * self.pm.c[(i, j)] + cq * self.pm.k[(i, j)];
+            let (lo, hi) = if arrow { self.rows[j] } else { (nr, n) };
+            let (mj, cj, kj) = (
+                self.pm.m.col_as_slice(j),
+                self.pm.c.col_as_slice(j),
+                self.pm.k.col_as_slice(j),
+            );
+            let dst = self.lu.col_as_slice_mut(j);
+            for r in [0..nr, lo..hi] {
+                for i in r {
+                    dst[i] = ca * mj[i] + cv * cj[i] + cq * kj[i];
+                }
             }
         }
         self.add_nonlinear(t, q, v, Some((cv, cq)));
-        self.factor(t)
+        self.newton_arrow = arrow;
+        match &mut self.newton {
+            Some(lu) => {
+                self.factored = false;
+                let res = lu.factor(&self.lu, true);
+                self.newton_arrow = res.is_ok();
+                res.map_err(|e| self.singular(t, e))
+            }
+            None => self.factor(t),
+        }
     }
 
     fn solve_newton(&mut self, b: &mut [f64]) -> Result<()> {
-        self.solve(b)
+        match (&mut self.newton, self.newton_arrow) {
+            (Some(lu), true) => {
+                lu.solve(b);
+                Ok(())
+            }
+            _ => self.solve(b),
+        }
     }
 
     fn dof_name(&self, i: usize) -> String {
@@ -283,119 +462,38 @@ impl SecondOrderSystem for BladedTransient {
     }
 }
 
-/// Rotation of the lateral pairs by η: z = T(η) w (inertial from rotor-fixed).
-fn rotate(pairs: &[(usize, usize)], eta: f64, w: &mut [f64], inverse: bool) {
-    let (s, c) = eta.sin_cos();
-    let s = if inverse { -s } else { s };
-    for &(i, j) in pairs {
-        let (a, b) = (w[i], w[j]);
-        w[i] = c * a - s * b;
-        w[j] = s * a + c * b;
+/// Row runs of each column holding every entry of M, C, K that is nonzero at either
+/// instant `p1`, `p2`, within the rows the pattern allows (rotor rows and `rows[j]`).
+fn nonzero_runs(
+    p1: &PeriodicMatrices,
+    p2: &PeriodicMatrices,
+    rows: &[(usize, usize)],
+    nr: usize,
+) -> Vec<(usize, usize, usize)> {
+    let mut runs = Vec::new();
+    for (j, &(lo, hi)) in rows.iter().enumerate() {
+        let nz = |i: usize| {
+            [&p1.m, &p1.c, &p1.k, &p2.m, &p2.c, &p2.k]
+                .iter()
+                .any(|a| a[(i, j)] != 0.0)
+        };
+        let mut open: Option<(usize, usize)> = None;
+        for i in (0..nr).chain(lo..hi).filter(|&i| nz(i)) {
+            open = match open {
+                // Gaps of up to two zero rows are cheaper to multiply than to split.
+                Some((a, b)) if i <= b + 2 => Some((a, i + 1)),
+                Some((a, b)) => {
+                    runs.push((j, a, b));
+                    Some((i, i + 1))
+                }
+                None => Some((i, i + 1)),
+            };
+        }
+        if let Some((a, b)) = open {
+            runs.push((j, a, b));
+        }
     }
-}
-
-/// The equations at constant speed `speed` in rotor-fixed lateral coordinates w = T(η)ᵀz
-/// (each pair in `pairs` rotated back by the rotor angle `angle`): (M_w, C_w, K_w) with
-/// M_w = TᵀMT, C_w = Tᵀ(C + 2ΩME)T, K_w = Tᵀ(K + ΩCE − Ω²MP)T (E: +90° rotation of the
-/// pairs, P: projector on them). For isotropic supports they do not depend on the angle.
-pub fn rotor_fixed_matrices(
-    sys: &BladedSystem,
-    pairs: &[(usize, usize)],
-    speed: f64,
-    angle: f64,
-) -> (Mat<f64>, Mat<f64>, Mat<f64>) {
-    let pm = sys.periodic_matrices(angle, speed, 0.0);
-    let n = sys.n();
-    // A E: column i of A E is A[:, j] (E e_i = e_j), column j is −A[:, i].
-    let times_e = |a: &Mat<f64>| {
-        let mut out = Mat::<f64>::zeros(n, n);
-        for &(i, j) in pairs {
-            for r in 0..n {
-                out[(r, i)] = a[(r, j)];
-                out[(r, j)] = -a[(r, i)];
-            }
-        }
-        out
-    };
-    let times_p = |a: &Mat<f64>| {
-        let mut out = Mat::<f64>::zeros(n, n);
-        for &(i, j) in pairs {
-            for r in 0..n {
-                out[(r, i)] = a[(r, i)];
-                out[(r, j)] = a[(r, j)];
-            }
-        }
-        out
-    };
-    let (me, ce, mp) = (times_e(&pm.m), times_e(&pm.c), times_p(&pm.m));
-    let cw = Mat::from_fn(n, n, |r, c| pm.c[(r, c)] + 2.0 * speed * me[(r, c)]);
-    let kw = Mat::from_fn(n, n, |r, c| {
-        pm.k[(r, c)] + speed * ce[(r, c)] - speed * speed * mp[(r, c)]
-    });
-    // Tᵀ A T: rotate rows and columns back by the angle.
-    let congruence = |a: Mat<f64>| {
-        let mut a = a;
-        let mut col = vec![0.0; n];
-        for c in 0..n {
-            for r in 0..n {
-                col[r] = a[(r, c)];
-            }
-            rotate(pairs, angle, &mut col, true);
-            for r in 0..n {
-                a[(r, c)] = col[r];
-            }
-        }
-        for r in 0..n {
-            for c in 0..n {
-                col[c] = a[(r, c)];
-            }
-            rotate(pairs, angle, &mut col, true);
-            for c in 0..n {
-                a[(r, c)] = col[c];
-            }
-        }
-        a
-    };
-    (congruence(pm.m), congruence(cw), congruence(kw))
-}
-
-/// Jacobi integral J = H − Ω L_z of the linearised system at constant speed `speed` (rad/s)
-/// at rotor angle `angle`, state (`q`, `v`) in the bladed coordinates: the energy function of
-/// the time-invariant equations in rotor-fixed lateral coordinates,
-/// J = ½ uᵀM u + ½ zᵀ(K + ΩCE − Ω²MP) z − fᵀz with u = ż − ΩEz. Conserved without damping,
-/// nonlinear forces, gravity and run-up, for isotropic supports (docs/theory/brsb-lumped-model.md).
-pub fn jacobi_integral(
-    sys: &BladedSystem,
-    pairs: &[(usize, usize)],
-    speed: f64,
-    angle: f64,
-    q: &[f64],
-    v: &[f64],
-) -> f64 {
-    let n = sys.n();
-    let pm = sys.periodic_matrices(angle, speed, 0.0);
-    let f = sys.forcing(angle, speed, 0.0);
-    // u = ż − Ω E z and E z.
-    let mut ez = vec![0.0; n];
-    for &(i, j) in pairs {
-        ez[i] = -q[j];
-        ez[j] = q[i];
-    }
-    let u: Vec<f64> = (0..n).map(|i| v[i] - speed * ez[i]).collect();
-    let mut jac = 0.0;
-    for r in 0..n {
-        let (mut mu, mut kz) = (0.0, 0.0);
-        for c in 0..n {
-            mu += pm.m[(r, c)] * u[c];
-            // (K + ΩCE − Ω²MP) z: (CE z)_r = Σ_c C[r, c] (Ez)_c, (MP z)_r = Σ_pairs M[r, ·] z.
-            kz += pm.k[(r, c)] * q[c] + speed * pm.c[(r, c)] * ez[c];
-        }
-        for &(i, j) in pairs {
-            kz -= speed * speed * (pm.m[(r, i)] * q[i] + pm.m[(r, j)] * q[j]);
-        }
-        jac += 0.5 * u[r] * mu + 0.5 * q[r] * kz - f[r] * q[r];
-    }
-    jac
+    runs
 }
 
 #[cfg(test)]

@@ -3,12 +3,13 @@
 //! M q̈ + (C + C_b(Ω) + Ω(t) G) q̇ + (K + K_b(Ω) + Ω̇(t) K_acc) q = f_ext(t) + Σ f_nl(q, q̇)
 //!
 //! with bearings evaluated at the current speed, unbalance (with the angular-acceleration
-//! term on run-up), gravity, harmonic forces and nonlinear elements. All matrices are kept in
-//! one band layout (LAPACK band storage) wide enough for the nonlinear elements' DOFs, so the
-//! Newton matrix is one banded LU and the explicit acceleration one banded solve with the
-//! prefactored mass matrix. Derivations: docs/theory/time-integration.md.
-
-use faer::Mat;
+//! term on run-up), gravity, harmonic forces and nonlinear elements. All matrices share one
+//! band wide enough for the nonlinear elements' DOFs, so the Newton matrix is one banded LU
+//! and the explicit acceleration one banded solve with the prefactored mass matrix. The
+//! residual is one fused pass M a + D v + K q over diagonal-wise copies with the damping
+//! D = C + C_b + Ω G and stiffness K + K_b + Ω̇ K_acc combined once per (Ω, Ω̇) (`dia`); the
+//! Newton solve follows the nonlinear elements' Jacobians by a low-rank update of the
+//! factorisation (`lowrank`). Derivations: docs/theory/time-integration.md.
 
 use super::{SecondOrderSystem, SpeedProfile};
 use crate::analysis::unbalance::Unbalance;
@@ -18,6 +19,18 @@ use crate::elements::nonlinear::{NlInput, NlOutput, NonlinearElement};
 use crate::error::{Error, Result};
 use crate::linalg::band::{bandwidths, BandLu, BandMatrix};
 use crate::model::Bearing;
+
+mod dia;
+mod energy;
+mod lowrank;
+mod newton_lu;
+mod parts;
+use dia::{mul_add2, mul_add3, Dia};
+pub use energy::EnergyTerms;
+use lowrank::{LowRank, NlBlocks};
+use newton_lu::NewtonLu;
+pub use parts::acceleration_stiffness;
+pub(crate) use parts::LinearParts;
 
 /// A harmonic force F = A cos(ω t + φ) on one DOF of a node.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,23 +78,7 @@ struct Stamped {
     bearing: Bearing,
     k: [f64; 4],
     c: [f64; 4],
-}
-
-/// Energy content and power flows at one state (for energy-balance checks).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EnergyTerms {
-    /// Kinetic energy ½ q̇ᵀ M q̇, J.
-    pub kinetic: f64,
-    /// Strain energy of the linear part ½ qᵀ (K + K_b) q, J.
-    pub potential: f64,
-    /// Power of the external forces f_extᵀ q̇, W.
-    pub power_external: f64,
-    /// Power of the nonlinear forces f_nlᵀ q̇, W.
-    pub power_nonlinear: f64,
-    /// Power dissipated by the linear damping q̇ᵀ (C + C_b) q̇, W.
-    pub power_dissipated: f64,
-    /// Power of the angular-acceleration stiffness −Ω̇ q̇ᵀ K_acc q, W.
-    pub power_acceleration: f64,
+    m: [f64; 4],
 }
 
 /// The finite-element rotor with excitations and nonlinear elements, ready to integrate.
@@ -90,11 +87,25 @@ pub struct FeTransient {
     n: usize,
     kl: usize,
     ku: usize,
-    m: Vec<f64>,
-    c0: Vec<f64>,
-    k0: Vec<f64>,
-    g: Vec<f64>,
-    kacc: Vec<f64>,
+    /// M (with the bearing added mass at Ω = `mass_speed`), C, K, G and K_acc, diagonal-wise.
+    m: Dia,
+    /// M without the bearing added mass.
+    m_shaft: Dia,
+    /// True when the bearing added mass changes over the run (speed-dependent tables on a
+    /// run-up): M then follows Ω(t).
+    mass_varies: bool,
+    mass_speed: f64,
+    /// Speed of the bearing mass in `m_lu`, and band storage to refactor it.
+    m_lu_speed: f64,
+    m_band: BandMatrix<f64>,
+    c0: Dia,
+    k0: Dia,
+    g: Dia,
+    kacc: Dia,
+    /// D = C + C_b + Ω G and K + K_b + Ω̇ K_acc at `comb_at` = (Ω, Ω̇).
+    d_eff: Dia,
+    k_eff: Dia,
+    comb_at: (f64, f64),
     m_lu: BandLu<f64>,
     bearings: Vec<Stamped>,
     bearing_speed: f64,
@@ -112,23 +123,16 @@ pub struct FeTransient {
     nl_f: Vec<f64>,
     nl_dq: Vec<f64>,
     nl_dv: Vec<f64>,
-    rhs: Vec<f64>,
     s: BandMatrix<f64>,
-    s_lu: BandLu<f64>,
+    s_lu: NewtonLu,
+    /// Low-rank update of `s_lu` for the nonlinear elements' current Jacobians.
+    lowrank: LowRank,
+    tangent_update: bool,
     names: Vec<String>,
     index: Vec<[Option<usize>; 6]>,
     dofs: DofMap,
     /// When true only gravity and the nonlinear forces act (static equilibrium).
     static_only: bool,
-}
-
-fn lateral_of(dofs: &DofMap, node: usize, what: &str) -> Result<[usize; 2]> {
-    match (dofs.get(node, Dof::X), dofs.get(node, Dof::Y)) {
-        (Some(x), Some(y)) => Ok([x, y]),
-        _ => Err(Error::Argument(format!(
-            "transient: {what} at node {node}: the node has no lateral DOFs"
-        ))),
-    }
 }
 
 fn finite(what: &str, v: f64) -> Result<()> {
@@ -138,106 +142,6 @@ fn finite(what: &str, v: f64) -> Result<()> {
         Err(Error::Argument(format!(
             "transient: {what} = {v}: must be a finite number"
         )))
-    }
-}
-
-/// The angular-acceleration stiffness K_acc: the entries of G in rows of the y–z bending
-/// plane (y, rx) and columns of the x–z plane (x, ry) (docs/theory/time-integration.md).
-pub fn acceleration_stiffness(sys: &RotorSystem) -> Mat<f64> {
-    let n = sys.n();
-    // 1: x–z plane (x, ry), 2: y–z plane (y, rx), 0: other.
-    let plane: Vec<u8> = (0..n)
-        .map(|i| match sys.dofs.describe(i).map(|d| d.1) {
-            Some(Dof::X) | Some(Dof::Ry) => 1,
-            Some(Dof::Y) | Some(Dof::Rx) => 2,
-            _ => 0,
-        })
-        .collect();
-    Mat::from_fn(n, n, |i, j| {
-        if plane[i] == 2 && plane[j] == 1 {
-            sys.g[(i, j)]
-        } else {
-            0.0
-        }
-    })
-}
-
-/// The linear part of a system in its own coordinates: speed-independent matrices, bearing
-/// stamps and the node/DOF lookup (the full FE rotor, or a reduced model of it).
-#[derive(Debug, Clone)]
-pub(crate) struct LinearParts {
-    pub m0: Mat<f64>,
-    pub c0: Mat<f64>,
-    pub k0: Mat<f64>,
-    pub g: Mat<f64>,
-    pub kacc: Mat<f64>,
-    /// Weight per unit gravity along x and along y (force vectors in these coordinates).
-    pub weight: [Vec<f64>; 2],
-    /// Bearings with their (node, link) x/y indices in these coordinates.
-    pub bearings: Vec<(Bearing, [usize; 2], Option<[usize; 2]>)>,
-    /// Coordinate of (node, DOF), if it is one of this system's coordinates.
-    pub index: Vec<[Option<usize>; 6]>,
-    /// Coordinate of each full-model DOF (identity for the full model).
-    pub from_global: Vec<Option<usize>>,
-    pub names: Vec<String>,
-}
-
-impl LinearParts {
-    /// The full finite-element rotor.
-    pub(crate) fn of(sys: &RotorSystem) -> Result<LinearParts> {
-        let n = sys.n();
-        let dofs = &sys.dofs;
-        let mut bearings = Vec::new();
-        for b in sys.bearing_models() {
-            let node = lateral_of(dofs, b.node, &format!("bearing '{}'", b.tag))?;
-            let link = match b.link {
-                Some(l) => Some(lateral_of(dofs, l, &format!("bearing '{}' link", b.tag))?),
-                None => None,
-            };
-            bearings.push((b.clone(), node, link));
-        }
-        let mut weight = [vec![0.0; n], vec![0.0; n]];
-        for (c, d) in [Dof::X, Dof::Y].into_iter().enumerate() {
-            let mut acc = vec![0.0; n];
-            for node in 0..dofs.n_nodes() {
-                if let Some(i) = dofs.get(node, d) {
-                    acc[i] = 1.0;
-                }
-            }
-            for i in 0..n {
-                weight[c][i] = (0..n).map(|j| sys.m0[(i, j)] * acc[j]).sum();
-            }
-        }
-        Ok(LinearParts {
-            m0: sys.m0.clone(),
-            c0: sys.c0.clone(),
-            k0: sys.k0.clone(),
-            g: sys.g.clone(),
-            kacc: acceleration_stiffness(sys),
-            weight,
-            bearings,
-            index: (0..dofs.n_nodes()).map(|nd| dofs.node(nd)).collect(),
-            from_global: (0..n).map(Some).collect(),
-            names: (0..n)
-                .map(|i| match dofs.describe(i) {
-                    Some((node, d)) => format!("node {node} {}", d.name()),
-                    None => format!("dof {i}"),
-                })
-                .collect(),
-        })
-    }
-
-    fn get(&self, node: usize, d: Dof) -> Option<usize> {
-        self.index.get(node).and_then(|x| x[d as usize])
-    }
-
-    fn lateral(&self, node: usize, what: &str) -> Result<[usize; 2]> {
-        match (self.get(node, Dof::X), self.get(node, Dof::Y)) {
-            (Some(x), Some(y)) => Ok([x, y]),
-            _ => Err(Error::Argument(format!(
-                "transient: {what} at node {node}: the node has no lateral DOFs in this model (or they were reduced away)"
-            ))),
-        }
     }
 }
 
@@ -289,6 +193,7 @@ impl FeTransient {
                 bearing: b.clone(),
                 k: [0.0; 4],
                 c: [0.0; 4],
+                m: [0.0; 4],
             });
         }
         let (mut nl_off, mut nl_joff, mut nl_map) = (vec![0], vec![0], vec![]);
@@ -348,11 +253,26 @@ impl FeTransient {
                 .map(|i| gx * lin.weight[0][i] + gy * lin.weight[1][i])
                 .collect();
         }
-        let band =
-            |a: &Mat<f64>| -> Result<Vec<f64>> { Ok(BandMatrix::from_dense_with(a, kl, ku)?.data) };
+        let band = |a: &faer::Mat<f64>| -> Result<Dia> {
+            Ok(Dia::from_band(&BandMatrix::from_dense_with(a, kl, ku)?))
+        };
         let mut m = BandMatrix::from_dense_with(&lin.m0, kl, ku)?;
-        // Bearing added mass at the initial speed (held for the run; see the theory notes).
+        let m_shaft = Dia::from_band(&m);
+        // Bearing added mass at Ω(0); re-evaluated at Ω(t) when it depends on the speed and
+        // the speed changes (then the mass LU is refactored when Ω changed).
         let w0 = opts.speed.speed(0.0);
+        let mass_varies = match opts.speed {
+            SpeedProfile::Constant(_) => false,
+            SpeedProfile::Linear { from, to, .. } => {
+                from != to
+                    && bearings.iter().any(|s| {
+                        s.bearing
+                            .m
+                            .iter()
+                            .any(|c| matches!(c, crate::model::Coefficient::Table(v) if v.windows(2).any(|p| p[0] != p[1])))
+                    })
+            }
+        };
         for s in &bearings {
             let bc = BearingCoefficients::of(&s.bearing, w0);
             stamp(&bc.m, s.node, s.link, &mut |i, j, v| m.add(i, j, v));
@@ -368,11 +288,23 @@ impl FeTransient {
             n,
             kl,
             ku,
-            m: m.data,
+            m: Dia::from_band(&m),
+            m_shaft,
+            mass_varies,
+            mass_speed: w0,
+            m_lu_speed: w0,
+            m_band: if mass_varies {
+                m.clone()
+            } else {
+                BandMatrix::zeros(0, 0, 0)
+            },
             c0: band(&lin.c0)?,
             k0: band(&lin.k0)?,
             g: band(&lin.g)?,
             kacc: band(&lin.kacc)?,
+            d_eff: Dia::zeros(n, kl, ku),
+            k_eff: Dia::zeros(n, kl, ku),
+            comb_at: (f64::NAN, f64::NAN),
             m_lu,
             bearings,
             bearing_speed: f64::NAN,
@@ -389,9 +321,10 @@ impl FeTransient {
             nl_f: vec![0.0; nd],
             nl_dq: vec![0.0; nj],
             nl_dv: vec![0.0; nj],
-            rhs: vec![0.0; n],
             s: BandMatrix::zeros(n, kl, ku),
-            s_lu: BandLu::empty(),
+            s_lu: NewtonLu::empty(),
+            lowrank: LowRank::default(),
+            tangent_update: true,
             names: lin.names,
             index: lin.index,
             dofs,
@@ -429,11 +362,6 @@ impl FeTransient {
         &self.nl
     }
 
-    #[inline]
-    fn ld(&self) -> usize {
-        self.kl + self.ku + 1
-    }
-
     /// Re-evaluates the bearing coefficients when the speed changed.
     fn update_bearings(&mut self, w: f64) {
         if w == self.bearing_speed {
@@ -443,6 +371,7 @@ impl FeTransient {
             let bc = BearingCoefficients::of(&s.bearing, w);
             s.k = bc.k;
             s.c = bc.c;
+            s.m = bc.m;
         }
         self.bearing_speed = w;
     }
@@ -506,151 +435,64 @@ impl FeTransient {
         }
     }
 
-    /// F(t, q, v) = f_ext + f_nl − (C + C_b + ΩG) v − (K + K_b + Ω̇ K_acc) q into `f`.
-    fn force(&mut self, t: f64, q: &[f64], v: &[f64], f: &mut [f64]) {
-        let (w, wd) = if self.static_only {
+    /// Switches the low-rank tangent update of [`SecondOrderSystem::solve_newton`] on (the
+    /// default) or off (plain modified Newton with the nonlinear Jacobians of the last
+    /// factorisation).
+    pub fn set_tangent_update(&mut self, on: bool) {
+        self.tangent_update = on;
+    }
+
+    /// Speed and angular acceleration the linear part sees at `t`.
+    fn speeds(&self, t: f64) -> (f64, f64) {
+        if self.static_only {
             (self.speed.speed(t), 0.0)
         } else {
             (self.speed.speed(t), self.speed.accel(t))
-        };
+        }
+    }
+
+    /// Brings D = C + C_b + Ω G and K + K_b + Ω̇ K_acc to (Ω, Ω̇) = (w, wd).
+    fn prepare(&mut self, w: f64, wd: f64) {
+        if self.comb_at == (w, wd) {
+            return;
+        }
         self.update_bearings(w);
-        f.fill(0.0);
-        self.add_external(t, f);
-        self.eval_nonlinear(t, q, v, Some(f));
-        let (n, ku, ld) = (self.n, self.ku, self.ld());
-        // Column by column over the band; equal-length slices let the loops vectorise.
-        for j in 0..n {
-            let (qj, vj) = (q[j], v[j]);
-            let i0 = j.saturating_sub(ku);
-            let len = (j + self.kl).min(n - 1) + 1 - i0;
-            let p0 = j * ld + ku + i0 - j;
-            let fs = &mut f[i0..i0 + len];
-            let (k0, c0, g) = (
-                &self.k0[p0..p0 + len],
-                &self.c0[p0..p0 + len],
-                &self.g[p0..p0 + len],
-            );
-            for (((fi, k), c), gg) in fs.iter_mut().zip(k0).zip(c0).zip(g) {
-                *fi -= k * qj + (c + w * gg) * vj;
-            }
-            if wd != 0.0 {
-                let ka = &self.kacc[p0..p0 + len];
-                for (fi, k) in f[i0..i0 + len].iter_mut().zip(ka) {
-                    *fi -= wd * k * qj;
-                }
-            }
-        }
+        self.d_eff.set_combination(&self.c0, w, &self.g);
+        self.k_eff.set_combination(&self.k0, wd, &self.kacc);
         for s in &self.bearings {
-            stamp(&s.k, s.node, s.link, &mut |i, j, val| f[i] -= val * q[j]);
-            stamp(&s.c, s.node, s.link, &mut |i, j, val| f[i] -= val * v[j]);
+            let (d, k) = (&mut self.d_eff, &mut self.k_eff);
+            stamp(&s.c, s.node, s.link, &mut |i, j, val| d.add(i, j, val));
+            stamp(&s.k, s.node, s.link, &mut |i, j, val| k.add(i, j, val));
         }
+        self.d_eff.refresh();
+        self.k_eff.refresh();
+        if self.mass_varies && self.mass_speed != w {
+            self.m.set_combination(&self.m_shaft, 0.0, &self.m_shaft);
+            for s in &self.bearings {
+                let m = &mut self.m;
+                stamp(&s.m, s.node, s.link, &mut |i, j, val| m.add(i, j, val));
+            }
+            self.m.refresh();
+            self.mass_speed = w;
+        }
+        self.comb_at = (w, wd);
     }
 
-    /// y = M x (banded).
-    fn mass_times(&self, x: &[f64], y: &mut [f64]) {
-        let (n, ku, ld) = (self.n, self.ku, self.ld());
-        y.fill(0.0);
-        for j in 0..n {
-            let xj = x[j];
-            let i0 = j.saturating_sub(ku);
-            let len = (j + self.kl).min(n - 1) + 1 - i0;
-            let p0 = j * ld + ku + i0 - j;
-            for (yi, m) in y[i0..i0 + len].iter_mut().zip(&self.m[p0..p0 + len]) {
-                *yi += m * xj;
-            }
+    /// out = [M a] + D v + K q − f_ext − f_nl at t (the residual; without `a`, −F).
+    fn eval(&mut self, t: f64, q: &[f64], v: &[f64], a: Option<&[f64]>, out: &mut [f64]) {
+        let (w, wd) = self.speeds(t);
+        self.prepare(w, wd);
+        out.fill(0.0);
+        self.add_external(t, out);
+        self.eval_nonlinear(t, q, v, Some(&mut *out));
+        for o in out.iter_mut() {
+            *o = -*o;
+        }
+        match a {
+            Some(a) => mul_add3(&self.m, a, &self.d_eff, v, &self.k_eff, q, out),
+            None => mul_add2(&self.d_eff, v, &self.k_eff, q, out),
         }
     }
-
-    /// Energies and powers at (t, q, v) (see [`EnergyTerms`]).
-    pub fn energy_terms(&mut self, t: f64, q: &[f64], v: &[f64]) -> EnergyTerms {
-        let n = self.n;
-        let mut tmp = vec![0.0; n];
-        self.mass_times(v, &mut tmp);
-        let kinetic = 0.5 * dot(v, &tmp);
-        let (w, wd) = (self.speed.speed(t), self.speed.accel(t));
-        self.update_bearings(w);
-        let (ku, ld) = (self.ku, self.ld());
-        let (mut kq, mut cv, mut aq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        for j in 0..n {
-            let i0 = j.saturating_sub(ku);
-            let i1 = (j + self.kl).min(n - 1);
-            let base = j * ld + ku - j;
-            for i in i0..=i1 {
-                kq[i] += self.k0[base + i] * q[j];
-                cv[i] += self.c0[base + i] * v[j];
-                aq[i] += self.kacc[base + i] * q[j];
-            }
-        }
-        for s in &self.bearings {
-            stamp(&s.k, s.node, s.link, &mut |i, j, val| kq[i] += val * q[j]);
-            stamp(&s.c, s.node, s.link, &mut |i, j, val| cv[i] += val * v[j]);
-        }
-        tmp.fill(0.0);
-        self.add_external(t, &mut tmp);
-        let power_external = dot(&tmp, v);
-        tmp.fill(0.0);
-        self.eval_nonlinear(t, q, v, Some(&mut tmp));
-        EnergyTerms {
-            kinetic,
-            potential: 0.5 * dot(q, &kq),
-            power_external,
-            power_nonlinear: dot(&tmp, v),
-            power_dissipated: dot(v, &cv),
-            power_acceleration: -wd * dot(v, &aq),
-        }
-    }
-
-    /// Static equilibrium under gravity and the nonlinear forces at time `t` (speed Ω(t),
-    /// no unbalance or harmonic forces), by Newton's method from `q_guess`.
-    pub fn static_equilibrium(&mut self, t: f64, q_guess: &[f64]) -> Result<Vec<f64>> {
-        let n = self.n;
-        if q_guess.len() != n {
-            return Err(Error::Argument(format!(
-                "static equilibrium: guess has {} entries, the system has {n}",
-                q_guess.len()
-            )));
-        }
-        self.static_only = true;
-        let out = self.static_newton(t, q_guess);
-        self.static_only = false;
-        out
-    }
-
-    fn static_newton(&mut self, t: f64, q_guess: &[f64]) -> Result<Vec<f64>> {
-        let n = self.n;
-        let mut q = q_guess.to_vec();
-        let z = vec![0.0; n];
-        let mut r = vec![0.0; n];
-        for _ in 0..50 {
-            self.residual(t, &q, &z, &z, &mut r)?;
-            self.factor_newton(t, &q, &z, &z, 0.0, 0.0, 1.0).map_err(|e| {
-                Error::Numerical(format!(
-                    "static equilibrium: stiffness is singular ({e}); a DOF has no support (free torsion or axial motion?)"
-                ))
-            })?;
-            self.solve_newton(&mut r)?;
-            let mut dmax = 0.0f64;
-            let mut qmax = 0.0f64;
-            for (qi, di) in q.iter_mut().zip(&r) {
-                *qi -= di;
-                dmax = dmax.max(di.abs());
-                qmax = qmax.max(qi.abs());
-            }
-            if !dmax.is_finite() {
-                break;
-            }
-            if dmax <= 1e-12 * qmax.max(1e-9) {
-                return Ok(q);
-            }
-        }
-        Err(Error::Numerical(
-            "static equilibrium: Newton's method did not converge in 50 iterations".into(),
-        ))
-    }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 impl SecondOrderSystem for FeTransient {
@@ -659,19 +501,26 @@ impl SecondOrderSystem for FeTransient {
     }
 
     fn acceleration(&mut self, t: f64, q: &[f64], v: &[f64], a: &mut [f64]) -> Result<()> {
-        self.force(t, q, v, a);
+        self.eval(t, q, v, None, a);
+        for ai in a.iter_mut() {
+            *ai = -*ai;
+        }
+        if self.mass_varies && self.m_lu_speed != self.mass_speed {
+            Dia::write_band(&[(1.0, &self.m)], &mut self.m_band);
+            self.m_lu.factor(&self.m_band).map_err(|e| {
+                Error::Numerical(format!(
+                    "transient: the mass matrix with the bearing added mass at {:.6e} rad/s is singular ({e})",
+                    self.mass_speed
+                ))
+            })?;
+            self.m_lu_speed = self.mass_speed;
+        }
         self.m_lu.solve_in_place(a);
         Ok(())
     }
 
     fn residual(&mut self, t: f64, q: &[f64], v: &[f64], a: &[f64], r: &mut [f64]) -> Result<()> {
-        let mut f = std::mem::take(&mut self.rhs);
-        self.force(t, q, v, &mut f);
-        self.mass_times(a, r);
-        for (ri, fi) in r.iter_mut().zip(&f) {
-            *ri -= fi;
-        }
-        self.rhs = f;
+        self.eval(t, q, v, Some(a), r);
         Ok(())
     }
 
@@ -685,28 +534,14 @@ impl SecondOrderSystem for FeTransient {
         cv: f64,
         cq: f64,
     ) -> Result<()> {
-        let w = self.speed.speed(t);
-        let wd = if self.static_only {
-            0.0
-        } else {
-            self.speed.accel(t)
-        };
-        self.update_bearings(w);
+        let (w, wd) = self.speeds(t);
+        self.prepare(w, wd);
         self.eval_nonlinear(t, q, v, None);
-        for (p, s) in self.s.data.iter_mut().enumerate() {
-            *s = ca * self.m[p]
-                + cv * (self.c0[p] + w * self.g[p])
-                + cq * (self.k0[p] + wd * self.kacc[p]);
-        }
+        Dia::write_band(
+            &[(ca, &self.m), (cv, &self.d_eff), (cq, &self.k_eff)],
+            &mut self.s,
+        );
         let sm = &mut self.s;
-        for b in &self.bearings {
-            stamp(&b.k, b.node, b.link, &mut |i, j, val| {
-                sm.add(i, j, cq * val)
-            });
-            stamp(&b.c, b.node, b.link, &mut |i, j, val| {
-                sm.add(i, j, cv * val)
-            });
-        }
         for e in 0..self.nl.len() {
             let d = &self.nl_map[self.nl_off[e]..self.nl_off[e + 1]];
             let nd = d.len();
@@ -721,9 +556,25 @@ impl SecondOrderSystem for FeTransient {
                 }
             }
         }
-        self.s_lu.factor(&self.s)
+        self.lowrank.clear();
+        self.s_lu.factor(&self.s)?;
+        if self.tangent_update {
+            let nl = NlBlocks {
+                map: &self.nl_map,
+                off: &self.nl_off,
+                joff: &self.nl_joff,
+                dq: &self.nl_dq,
+                dv: &self.nl_dv,
+            };
+            self.lowrank.prepare(&mut self.s_lu, &nl, cq, cv);
+        }
+        Ok(())
     }
 
+    /// Solves S x = b with the last factorisation, updated (when [`FeTransient::set_tangent_update`]
+    /// is on, the default) to the nonlinear elements' Jacobians at their latest evaluation
+    /// (the last residual), so that Newton's method on this system is exact in the nonlinear
+    /// elements without refactoring.
     fn solve_newton(&mut self, b: &mut [f64]) -> Result<()> {
         if self.s_lu.n() != self.n {
             return Err(Error::Numerical(
@@ -731,6 +582,16 @@ impl SecondOrderSystem for FeTransient {
             ));
         }
         self.s_lu.solve_in_place(b);
+        if self.tangent_update {
+            let nl = NlBlocks {
+                map: &self.nl_map,
+                off: &self.nl_off,
+                joff: &self.nl_joff,
+                dq: &self.nl_dq,
+                dv: &self.nl_dv,
+            };
+            self.lowrank.correct(&nl, b);
+        }
         Ok(())
     }
 

@@ -39,7 +39,8 @@ pub struct HhtOptions {
     pub fixed_step: Option<f64>,
     /// Newton iterations allowed per attempt.
     pub newton_max_iter: usize,
-    /// Newton stopping test: scaled correction (in units of the tolerances) below this.
+    /// Newton stopping test: the scaled correction (in units of the tolerances), or the error
+    /// left after it as estimated from the contraction rate, below this.
     pub newton_tol: f64,
 }
 
@@ -159,6 +160,7 @@ pub fn hht<S: SecondOrderSystem + ?Sized>(
         r: z(),
     };
     let (mut qo, mut vo) = (z(), z());
+    let recorded = res.dofs.clone();
     let mut h = match (opts.fixed_step, opts.h0) {
         (Some(h), _) | (None, Some(h)) => h,
         (None, None) => (t_end - t0) / 1000.0,
@@ -168,6 +170,11 @@ pub fn hht<S: SecondOrderSystem + ?Sized>(
     let mut factored_h = f64::NAN;
     let mut t = t0;
     let mut last_rejected = false;
+    // Contraction estimate η = θ/(1 − θ) of the Newton iterations (Hairer & Wanner, Solving
+    // ODEs II, §IV.8), carried between steps of the same size: the error left after a
+    // correction Δ is at most η‖Δ‖, so a step may stop after one iteration. 1: unknown.
+    let mut eta = 1.0f64;
+    let mut eta_h = f64::NAN;
 
     while t < t_end {
         if stats.steps + stats.rejected >= opts.max_steps {
@@ -205,10 +212,18 @@ pub fn hht<S: SecondOrderSystem + ?Sized>(
             factored_h = h;
             fresh = true;
         }
+        // The carried estimate is relaxed towards 1 every step (it may have become
+        // optimistic), and forgotten when the step size changed or the last step failed.
+        eta = if last_rejected || h != eta_h {
+            1.0
+        } else {
+            eta.max(f64::EPSILON).powf(0.8)
+        };
+        eta_h = h;
         let mut outcome = Newton::Failed(0);
         'attempts: for _attempt in 0..2 {
             let mut prev = f64::INFINITY;
-            for _it in 0..opts.newton_max_iter {
+            for it in 0..opts.newton_max_iter {
                 sys.residual(ta, &w.qa, &w.va, &w.a1, &mut w.r)?;
                 stats.evaluations += 1;
                 for ri in w.r.iter_mut() {
@@ -216,32 +231,28 @@ pub fn hht<S: SecondOrderSystem + ?Sized>(
                 }
                 sys.solve_newton(&mut w.r)?;
                 stats.newton_iterations += 1;
-                let mut s = 0.0;
-                let mut worst = (0usize, 0.0f64);
-                for i in 0..n {
-                    let d = w.r[i];
-                    w.a1[i] += d;
-                    let eq = beta * h * h * d / (opts.atol + opts.rtol * w.q1[i].abs());
-                    let ev = gamma * h * d / (opts.atol_v + opts.rtol * w.v1[i].abs());
-                    let e = eq * eq + ev * ev;
-                    s += e;
-                    if !(e <= worst.1) {
-                        worst = (i, e);
-                    }
+                // Scaled size of the correction; the coordinate with the largest share is only
+                // looked for when the iterations fail (w.r keeps the last correction).
+                let s = newton_sum(&w, opts, beta * h * h, gamma * h);
+                for (ai, d) in w.a1.iter_mut().zip(&w.r) {
+                    *ai += d;
                 }
                 set(&mut w, &q, &v);
                 let corr = (s / (2 * n).max(1) as f64).sqrt();
                 if !corr.is_finite() {
-                    outcome = Newton::Failed(worst.0);
-                    break 'attempts;
-                }
-                if corr <= opts.newton_tol {
-                    outcome = Newton::Converged;
+                    outcome = Newton::Failed(worst_share(&w, opts, beta * h * h, gamma * h));
                     break 'attempts;
                 }
                 let theta = corr / prev;
+                if it > 0 && theta < 1.0 {
+                    eta = theta / (1.0 - theta);
+                }
+                if corr <= opts.newton_tol || eta * corr <= opts.newton_tol {
+                    outcome = Newton::Converged;
+                    break 'attempts;
+                }
                 prev = corr;
-                outcome = Newton::Failed(worst.0);
+                outcome = Newton::Failed(usize::MAX);
                 // Slow convergence with an old matrix: refactor at the current iterate.
                 if theta > 0.5 && !fresh {
                     break;
@@ -259,6 +270,11 @@ pub fn hht<S: SecondOrderSystem + ?Sized>(
             fresh = true;
         }
         if let Newton::Failed(i) = outcome {
+            let i = if i == usize::MAX {
+                worst_share(&w, opts, beta * h * h, gamma * h)
+            } else {
+                i
+            };
             stats.rejected += 1;
             stats.newton_failures += 1;
             h *= 0.5;
@@ -322,7 +338,7 @@ pub fn hht<S: SecondOrderSystem + ?Sized>(
                 th * (1.0 - th) * (1.0 - th),
             );
             let (h01, h11) = (th * th * (3.0 - 2.0 * th), th * th * (th - 1.0));
-            for i in 0..n {
+            for &i in &recorded {
                 qo[i] = h00 * q[i] + h10 * h * v[i] + h01 * w.q1[i] + h11 * h * w.v1[i];
                 vo[i] = h00 * v[i] + h10 * h * a[i] + h01 * w.v1[i] + h11 * h * w.a1[i];
             }
@@ -351,6 +367,62 @@ pub fn hht<S: SecondOrderSystem + ?Sized>(
     }
     res.stats = stats;
     Ok(res)
+}
+
+/// Each coordinate's share ((βh² d / w_q)² + (γh d / w_v)²) of the squared scaled norm of the
+/// correction d = `w.r` at the iterate (`w.q1`, `w.v1`).
+fn newton_share<'a>(
+    w: &'a Work,
+    o: &'a HhtOptions,
+    cq: f64,
+    cv: f64,
+) -> impl Iterator<Item = (usize, f64)> + 'a {
+    w.r.iter()
+        .zip(w.q1.iter().zip(&w.v1))
+        .enumerate()
+        .map(move |(i, (d, (q1, v1)))| {
+            let eq = cq * d / (o.atol + o.rtol * q1.abs());
+            let ev = cv * d / (o.atol_v + o.rtol * v1.abs());
+            (i, eq * eq + ev * ev)
+        })
+}
+
+/// Σ of [`newton_share`] over the coordinates, in four interleaved partial sums (so the
+/// divisions vectorise and the additions do not form one dependency chain).
+fn newton_sum(w: &Work, o: &HhtOptions, cq: f64, cv: f64) -> f64 {
+    let share = |d: f64, q1: f64, v1: f64| {
+        let eq = cq * d / (o.atol + o.rtol * q1.abs());
+        let ev = cv * d / (o.atol_v + o.rtol * v1.abs());
+        eq * eq + ev * ev
+    };
+    let (r, q1, v1) = (
+        w.r.chunks_exact(4),
+        w.q1.chunks_exact(4),
+        w.v1.chunks_exact(4),
+    );
+    let (rr, rq, rv) = (r.remainder(), q1.remainder(), v1.remainder());
+    let mut acc = [0.0f64; 4];
+    for ((d, q), v) in r.zip(q1).zip(v1) {
+        for k in 0..4 {
+            acc[k] += share(d[k], q[k], v[k]);
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for ((d, q), v) in rr.iter().zip(rq).zip(rv) {
+        s += share(*d, *q, *v);
+    }
+    s
+}
+
+/// The coordinate with the largest (or a non-finite) share of the last correction.
+fn worst_share(w: &Work, o: &HhtOptions, cq: f64, cv: f64) -> usize {
+    let mut worst = (0usize, 0.0f64);
+    for (i, e) in newton_share(w, o, cq, cv) {
+        if !(e <= worst.1) {
+            worst = (i, e);
+        }
+    }
+    worst.0
 }
 
 #[cfg(test)]

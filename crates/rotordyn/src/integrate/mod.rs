@@ -1,8 +1,9 @@
 //! Time integration of second-order mechanical systems M(t, q) q̈ = F(t, q, q̇).
 //!
 //! Systems implement [`SecondOrderSystem`]; the integrators (adaptive explicit Runge–Kutta,
-//! implicit HHT-α with Newton iterations) only see that trait, so the finite-element rotor
-//! with nonlinear elements and the bladed (time-periodic) systems share them.
+//! implicit HHT-α and L-stable 4th-order SDIRK with Newton iterations) only see that trait,
+//! so the finite-element rotor with nonlinear elements and the bladed (time-periodic)
+//! systems share them.
 
 use crate::error::Result;
 
@@ -14,11 +15,13 @@ pub mod fe_system;
 pub mod hht;
 pub mod reduction;
 pub mod result;
+pub mod sdirk;
 pub use dopri::{dopri5, DopriOptions};
 pub use fe_system::{FeOptions, FeTransient, HarmonicForce};
 pub use hht::{hht, HhtOptions};
 pub use reduction::{required_dofs, CraigBampton};
 pub use result::{OutputSpec, Stats, TransientResult};
+pub use sdirk::{sdirk, SdirkOptions, SdirkScheme};
 
 /// A second-order system to integrate: residual r(t, q, v, a) = M a − F(t, q, v).
 ///

@@ -45,8 +45,11 @@ pub struct BladeSetIn {
     pub shear: Option<bool>,
     /// Rotary inertia (default true).
     pub rotary_inertia: Option<bool>,
-    /// Bending direction, `in-plane` (default) or `out-of-plane`.
+    /// Bending direction, `in-plane` (default) or `out-of-plane` (one direction only).
     pub direction: Option<Direction>,
+    /// Stagger angle β, degrees: the angle between the chord (width b) and the plane of
+    /// rotation. Given (even 0), the blade bends in both directions (instead of `direction`).
+    pub stagger: Option<f64>,
     /// Mass-proportional blade damping α (C_b = α M_b + β K_b), 1/s.
     pub alpha: Option<f64>,
     /// Stiffness-proportional blade damping β, s.
@@ -68,8 +71,10 @@ pub struct BladeRow {
     pub angles: Vec<f64>,
     /// Geometry and material of the nominal blade.
     pub geometry: BladeGeometry,
-    /// Bending direction.
+    /// Bending direction of a one-direction row (`InPlane` for a staggered row).
     pub direction: Direction,
+    /// Stagger angle β, rad: the row bends in both directions (`None`: only in `direction`).
+    pub stagger: Option<f64>,
     /// Mass-proportional damping α, 1/s.
     pub alpha: f64,
     /// Stiffness-proportional damping β, s.
@@ -140,6 +145,24 @@ impl BladeRow {
                 self.geometry.root_radius,
                 "must be a positive finite number (the disk radius)",
             ));
+        }
+        if let Some(b) = self.stagger {
+            if !(b.is_finite() && b.abs() <= std::f64::consts::PI) {
+                return Err(Error::invalid(
+                    loc,
+                    "stagger",
+                    b.to_degrees(),
+                    "an angle from −180 to 180 degrees",
+                ));
+            }
+            if self.direction != Direction::InPlane {
+                return Err(Error::invalid(
+                    loc,
+                    "direction",
+                    "out-of-plane",
+                    "a staggered row bends in both directions: give either stagger or direction",
+                ));
+            }
         }
         non_negative(loc, "alpha", self.alpha)?;
         non_negative(loc, "beta", self.beta)?;
@@ -285,6 +308,24 @@ pub fn parse_row(b: &BladeSetIn, loc: &str, default_tag: &str) -> Result<BladeRo
             ))
         }
     };
+    if let (Some(_), Some(d)) = (b.stagger, b.direction) {
+        return Err(Error::invalid(
+            loc,
+            "stagger, direction",
+            format!("both given (direction = {d:?})"),
+            "a staggered row bends in both directions: give either stagger or direction",
+        ));
+    }
+    if let Some(v) = b.stagger {
+        if !(v.is_finite() && v.abs() <= 180.0) {
+            return Err(Error::invalid(
+                loc,
+                "stagger",
+                v,
+                "an angle from −180 to 180 degrees",
+            ));
+        }
+    }
     let elements = b.elements.unwrap_or(8);
     if !(1..=5000).contains(&elements) {
         return Err(Error::invalid(
@@ -331,6 +372,7 @@ pub fn parse_row(b: &BladeSetIn, loc: &str, default_tag: &str) -> Result<BladeRo
             rotary_inertia: b.rotary_inertia.unwrap_or(true),
         },
         direction: b.direction.unwrap_or(Direction::InPlane),
+        stagger: b.stagger.map(f64::to_radians),
         alpha: b.alpha.unwrap_or(0.0),
         beta: b.beta.unwrap_or(0.0),
         e_factors: factors("e_factors", &b.e_factors)?,

@@ -154,6 +154,7 @@ pub fn brsb() -> Model {
             rotary_inertia: true,
         },
         direction: Direction::InPlane,
+        stagger: None,
         alpha: 0.0,
         beta: 2e-7,
         e_factors: vec![1.0; n],

@@ -163,3 +163,243 @@ fn bad_nonlinear_dof_is_an_error() {
     let m1 = 3.0;
     assert!((a1[0] - a0[0] + 1e6 * 1e-4 / m1).abs() < 1e-9 * 1e6 * 1e-4 / m1);
 }
+
+/// A deterministic pseudo-random sequence in [−1, 1).
+fn noise(seed: u64, n: usize) -> Vec<f64> {
+    let mut x = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    (0..n)
+        .map(|_| {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        })
+        .collect()
+}
+
+/// An SFD on the first stage's hub and a tip rub on its first blade (couples rotor x, y, φ
+/// with one blade coordinate: the Newton matrix keeps the arrow pattern).
+fn hub_elements(sys: &BladedSystem) -> Vec<Box<dyn NonlinearElement>> {
+    use crate::elements::blade_rub::{BladeRub, BladeRubParams, BladeTip};
+    use crate::elements::contact::{Penalty, DEFAULT_DAMPING_DEPTH};
+    use crate::elements::rub::{Friction, DEFAULT_V_EPS};
+    use crate::elements::sfd::{Sfd, SfdParams};
+    let st = &sys.stages[0];
+    let bl = &st.blades[0];
+    let tip = BladeTip {
+        dofs: [st.x, st.y, st.phi, sys.blade_offset(0, 0) + bl.n() - 2],
+        hub_angle: st.angles[0],
+        tip_radius: 0.3,
+        in_plane: true,
+    };
+    let rub = BladeRubParams {
+        clearance: 1e-6,
+        contact: Penalty {
+            stiffness: 2e6,
+            damping: 10.0,
+            depth: DEFAULT_DAMPING_DEPTH,
+        },
+        friction: 0.1,
+        model: Friction::Smooth,
+        v_eps: DEFAULT_V_EPS,
+        offset: [0.0, -1e-6],
+        ovality: 0.0,
+        ovality_angle: 0.0,
+    };
+    vec![
+        Box::new(Sfd::new(
+            "sfd",
+            [st.x, st.y],
+            None,
+            SfdParams::new(0.05, 0.02, 2e-4, 0.01, 1e8),
+        )),
+        Box::new(BladeRub::new("rub", tip, rub)),
+    ]
+}
+
+/// The lumped example (damped, gravity, eccentric) and an FE rotor with a blade row.
+fn arrow_systems() -> Vec<(&'static str, BladedSystem)> {
+    use crate::assembly::RotorSystem;
+    use crate::model::Model;
+    let lumped = BladedSystem::from_lumped(&examples::brsb().lumped.unwrap()).unwrap();
+    let text = examples::FRISWELL_TOML.to_string()
+        + "\n[[blades]]\nnode = 4\ncount = 5\nlength = 0.1\nroot_radius = 0.175\n\
+           width_root = 0.01\nthickness_root = 0.03\nE = 211e9\nG = 81.2e9\nrho = 7810.0\n\
+           elements = 3\n";
+    let model = Model::from_toml_str(&text, "bladed.toml").unwrap();
+    let rs = RotorSystem::assemble(&model).unwrap();
+    let fe = BladedSystem::from_model(&model, &rs, 300.0).unwrap();
+    vec![("lumped", lumped), ("fe", fe)]
+}
+
+fn max_diff(a: &[f64], b: &[f64]) -> (f64, f64) {
+    let d = a
+        .iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    (d, b.iter().fold(0.0f64, |m, x| m.max(x.abs())))
+}
+
+#[test]
+fn schur_solves_equal_dense_lu_solves() {
+    use faer::linalg::solvers::Solve;
+    // Run-up (Ω̇ ≠ 0), so every term of M(t), C(t), K(t) is present; several angles and
+    // random states large enough that the SFD and the rub are active.
+    let sp = SpeedProfile::Linear {
+        from: 200.0,
+        to: 1200.0,
+        duration: 0.5,
+    };
+    for (name, sys) in arrow_systems() {
+        let n = sys.n();
+        let nl = || hub_elements(&sys);
+        let mut fast = BladedTransient::new(sys.clone(), sp, nl()).unwrap();
+        assert_eq!(
+            fast.uses_schur(),
+            (true, true),
+            "{name}: pattern not detected"
+        );
+        let mut dense = BladedTransient::new(sys.clone(), sp, nl()).unwrap();
+        dense.force_dense();
+        for (k, &t) in [0.0, 0.013, 0.1, 0.2371, 0.4].iter().enumerate() {
+            let q: Vec<f64> = noise(3 * k as u64, n).iter().map(|x| 5e-5 * x).collect();
+            let v: Vec<f64> = noise(3 * k as u64 + 1, n)
+                .iter()
+                .map(|x| 1e-2 * x)
+                .collect();
+            let an = noise(3 * k as u64 + 2, n);
+            // Reference: dense LU of M(t) a = F, with F = −r(a = 0) from full products.
+            let mut r0 = vec![0.0; n];
+            dense.residual(t, &q, &v, &vec![0.0; n], &mut r0).unwrap();
+            let pm = sys.periodic_matrices(sp.angle(t), sp.speed(t), sp.accel(t));
+            let rhs = Mat::from_fn(n, 1, |i, _| -r0[i]);
+            let x = pm.m.partial_piv_lu().solve(&rhs);
+            let want: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
+            let mut a = vec![0.0; n];
+            fast.acceleration(t, &q, &v, &mut a).unwrap();
+            let (d, s) = max_diff(&a, &want);
+            // Two LU orderings of a matrix with cond ~1e3–1e5: differences at a few
+            // hundred ulps of the largest acceleration.
+            assert!(d <= 1e-12 * s, "{name} t {t}: acceleration {d:e} of {s:e}");
+            // Residuals from the block products equal the full products (same sums, the
+            // skipped terms are exact zeros).
+            let (mut r1, mut r2) = (vec![0.0; n], vec![0.0; n]);
+            fast.residual(t, &q, &v, &an, &mut r1).unwrap();
+            dense.residual(t, &q, &v, &an, &mut r2).unwrap();
+            let (d, s) = max_diff(&r1, &r2);
+            assert!(d <= 1e-14 * s, "{name} t {t}: residual {d:e} of {s:e}");
+            // Newton solve of an SDIRK-like iteration matrix (h = 1e-5, γ = 1/4).
+            let hg = 0.25e-5;
+            let (mut b1, mut b2) = (an.clone(), an.clone());
+            fast.factor_newton(t, &q, &v, &a, 1.0, hg, hg * hg).unwrap();
+            fast.solve_newton(&mut b1).unwrap();
+            dense
+                .factor_newton(t, &q, &v, &a, 1.0, hg, hg * hg)
+                .unwrap();
+            dense.solve_newton(&mut b2).unwrap();
+            let (d, s) = max_diff(&b1, &b2);
+            assert!(d <= 1e-12 * s, "{name} t {t}: Newton solve {d:e} of {s:e}");
+            // And the Newton matrix itself: S x = b checked by residual differences
+            // (r is affine in a, so a unit step in a along x gives S x exactly when cv = cq = 0).
+            let mut b3 = an.clone();
+            fast.factor_newton(t, &q, &v, &a, 1.0, 0.0, 0.0).unwrap();
+            fast.solve_newton(&mut b3).unwrap();
+            let ab: Vec<f64> = a.iter().zip(&b3).map(|(x, y)| x + y).collect();
+            let mut r3 = vec![0.0; n];
+            fast.residual(t, &q, &v, &ab, &mut r3).unwrap();
+            fast.residual(t, &q, &v, &a, &mut r1).unwrap();
+            let sx: Vec<f64> = r3.iter().zip(&r1).map(|(x, y)| x - y).collect();
+            let (d, s) = max_diff(&sx, &an);
+            // Difference of two residuals ~|F| apart: round-off of the forces.
+            let scale = r0.iter().fold(s, |m, x| m.max(x.abs()));
+            assert!(d <= 1e-12 * scale, "{name} t {t}: S x ≠ b: {d:e}");
+        }
+    }
+}
+
+#[test]
+fn elements_across_blades_fall_back_to_dense_newton() {
+    #[derive(Debug)]
+    struct Link(Vec<usize>);
+    impl NonlinearElement for Link {
+        fn label(&self) -> &str {
+            "link"
+        }
+        fn dofs(&self) -> &[usize] {
+            &self.0
+        }
+        fn evaluate(&self, i: &NlInput, o: &mut NlOutput) {
+            let d = i.q[0] - i.q[1];
+            o.f[0] = -1e3 * d;
+            o.f[1] = 1e3 * d;
+            o.dfdq.copy_from_slice(&[-1e3, 1e3, 1e3, -1e3]);
+            o.dfdv.fill(0.0);
+        }
+    }
+    let sys = conservative();
+    let (b0, b1) = (sys.blade_offset(0, 0), sys.blade_offset(0, 1));
+    let tr = BladedTransient::new(
+        sys.clone(),
+        SpeedProfile::Constant(100.0),
+        vec![Box::new(Link(vec![b0, b1]))],
+    )
+    .unwrap();
+    assert_eq!(tr.uses_schur(), (true, false));
+    let tr = BladedTransient::new(
+        sys,
+        SpeedProfile::Constant(100.0),
+        vec![Box::new(Link(vec![0, b1]))],
+    )
+    .unwrap();
+    assert_eq!(tr.uses_schur(), (true, true));
+}
+
+#[test]
+fn constant_speed_fourier_entries_equal_direct_assembly() {
+    // At constant speed the angle-dependent entries come from five-sample Fourier fits:
+    // residuals and accelerations must equal those of direct assembly at any angle (the
+    // fit is exact for the sin/cos dependence). Round-off: the hub forces are sums of
+    // blade centrifugal loads ~1e5 N that cancel to ~1e2 N, so either way of computing
+    // them carries ~1e-11 N, 1e-13 of the largest residual (~1e2): bound 1e-11.
+    for (name, sys) in arrow_systems() {
+        let n = sys.n();
+        let sp = SpeedProfile::Constant(900.0);
+        let mut fast = BladedTransient::new(sys.clone(), sp, hub_elements(&sys)).unwrap();
+        let varying = fast
+            .angle_dependent_entries()
+            .expect("fit at constant speed");
+        // Not vacuous: the blade coupling terms do vary (several per blade coordinate).
+        assert!(varying > n, "{name}: only {varying} varying entries");
+        let mut direct = BladedTransient::new(sys.clone(), sp, hub_elements(&sys)).unwrap();
+        direct.force_dense();
+        for (k, &t) in [0.0, 1e-4, 0.0031, 0.0217, 3.3].iter().enumerate() {
+            let q: Vec<f64> = noise(7 * k as u64, n).iter().map(|x| 5e-5 * x).collect();
+            let v: Vec<f64> = noise(7 * k as u64 + 1, n)
+                .iter()
+                .map(|x| 1e-2 * x)
+                .collect();
+            let an = noise(7 * k as u64 + 2, n);
+            let (mut r1, mut r2) = (vec![0.0; n], vec![0.0; n]);
+            fast.residual(t, &q, &v, &an, &mut r1).unwrap();
+            direct.residual(t, &q, &v, &an, &mut r2).unwrap();
+            let (d, s) = max_diff(&r1, &r2);
+            assert!(d <= 1e-11 * s, "{name} t {t}: residual {d:e} of {s:e}");
+            let (mut a1, mut a2) = (vec![0.0; n], vec![0.0; n]);
+            fast.acceleration(t, &q, &v, &mut a1).unwrap();
+            direct.acceleration(t, &q, &v, &mut a2).unwrap();
+            let (d, s) = max_diff(&a1, &a2);
+            assert!(d <= 1e-12 * s, "{name} t {t}: acceleration {d:e} of {s:e}");
+        }
+    }
+    // A run-up has Ω̇ and Ω² terms: assembled directly.
+    let sys = conservative();
+    let sp = SpeedProfile::Linear {
+        from: 0.0,
+        to: 100.0,
+        duration: 1.0,
+    };
+    let tr = BladedTransient::new(sys, sp, vec![]).unwrap();
+    assert!(tr.angle_dependent_entries().is_none());
+}

@@ -258,3 +258,245 @@ fn bad_input_is_an_error() {
     });
     assert!(FeTransient::new(&sys, &FeOptions::default(), vec![big]).is_err());
 }
+
+/// r = M a + (C + C_b + ΩG) v + (K + K_b + Ω̇ K_acc) q − f_ext − f_nl from the dense matrices.
+fn dense_residual(
+    sys: &RotorSystem,
+    fe: &mut FeTransient,
+    prof: SpeedProfile,
+    t: f64,
+    (q, v, a): (&[f64], &[f64], &[f64]),
+) -> Vec<f64> {
+    let n = sys.n();
+    let (w, wd) = (prof.speed(t), prof.accel(t));
+    let dm = sys.matrices_at(w);
+    let kacc = acceleration_stiffness(sys);
+    let mut f = vec![0.0; n];
+    fe.add_external(t, &mut f);
+    fe.eval_nonlinear(t, q, v, Some(&mut f));
+    (0..n)
+        .map(|i| {
+            let mut r = -f[i];
+            for j in 0..n {
+                r += dm.m[(i, j)] * a[j]
+                    + (dm.c[(i, j)] + w * dm.g[(i, j)]) * v[j]
+                    + (dm.k[(i, j)] + wd * kacc[(i, j)]) * q[j];
+            }
+            r
+        })
+        .collect()
+}
+
+#[test]
+fn fused_residual_equals_the_dense_formula_as_the_speed_changes() {
+    // Speed-dependent bearing (two table points) so that C_b, K_b change with Ω as well.
+    let mut model = examples::friswell_5_9_1(6);
+    {
+        use crate::model::Coefficient::{Constant, Table};
+        let b = &mut model.bearings[0];
+        b.speeds = vec![50.0, 300.0];
+        b.k = [
+            Table(vec![2e6, 6e6]),
+            Table(vec![1e5, 3e5]),
+            Table(vec![-2e5, -1e5]),
+            Table(vec![3e6, 5e6]),
+        ];
+        b.c = [
+            Table(vec![400.0, 800.0]),
+            Constant(10.0),
+            Constant(20.0),
+            Table(vec![500.0, 600.0]),
+        ];
+    }
+    let sys = RotorSystem::assemble(&model).unwrap();
+    let n = sys.n();
+    let (x, y) = (
+        sys.dofs.get(2, Dof::X).unwrap(),
+        sys.dofs.get(2, Dof::Y).unwrap(),
+    );
+    let prof = SpeedProfile::Linear {
+        from: 50.0,
+        to: 250.0,
+        duration: 2.0,
+    };
+    let opts = FeOptions {
+        speed: prof,
+        unbalances: vec![Unbalance {
+            node: 4,
+            magnitude_kg_m: 1e-3,
+            phase_deg: 30.0,
+        }],
+        gravity: Some([0.0, -9.81]),
+        ..Default::default()
+    };
+    let cubic = Box::new(Cubic { dofs: vec![x, y] });
+    let mut fe = FeTransient::new(&sys, &opts, vec![cubic]).unwrap();
+    let mut r = vec![0.0; n];
+    // Several times, revisiting an earlier one: the combined D, K must follow Ω(t), Ω̇(t).
+    for (k, t) in [0.3, 1.1, 0.3, 1.7].into_iter().enumerate() {
+        let s = k as f64;
+        let (q, v, a) = (
+            pseudo(n, 0.7 + s, 1e-4),
+            pseudo(n, 1.3 + s, 1e-2),
+            pseudo(n, 2.1 + s, 10.0),
+        );
+        fe.residual(t, &q, &v, &a, &mut r).unwrap();
+        let rd = dense_residual(&sys, &mut fe, prof, t, (&q, &v, &a));
+        let scale = rd.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let worst = r
+            .iter()
+            .zip(&rd)
+            .fold(0.0f64, |m, (p, d)| m.max((p - d).abs()));
+        // Sums of ~20 products of entries up to ~1e9·1e-4 in another order: round-off 1e-13
+        // relative to the largest term.
+        assert!(worst < 1e-12 * scale, "t = {t}: {worst} vs {scale}");
+    }
+}
+
+#[test]
+fn low_rank_update_makes_the_newton_solve_exact_in_the_nonlinear_elements() {
+    let sys = friswell_damped();
+    let n = sys.n();
+    let (x, y) = (
+        sys.dofs.get(2, Dof::X).unwrap(),
+        sys.dofs.get(2, Dof::Y).unwrap(),
+    );
+    let opts = FeOptions {
+        speed: SpeedProfile::Constant(150.0),
+        ..Default::default()
+    };
+    let cubic = || Box::new(Cubic { dofs: vec![x, y] });
+    let mut fe = FeTransient::new(&sys, &opts, vec![cubic()]).unwrap();
+    let mut fresh = FeTransient::new(&sys, &opts, vec![cubic()]).unwrap();
+    let t = 0.2;
+    // h = 1e-3: cq·3k₃x² = 2.5e-7 · 3e6 ≈ 0.75, comparable with the mass entries.
+    let (ca, cv, cq) = (1.0, 5e-4, 2.5e-7);
+    let (q0, v0, a0) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    // Factored where the cubic spring has no stiffness; evaluated where it is stiff
+    // (3 k₃ x² = 3e12 · (1e-3)² = 3e6 N/m, comparable with the shaft).
+    fe.factor_newton(t, &q0, &v0, &a0, ca, cv, cq).unwrap();
+    let (mut q1, v1, a1) = (
+        pseudo(n, 0.9, 1e-4),
+        pseudo(n, 1.4, 1e-1),
+        pseudo(n, 0.4, 1.0),
+    );
+    q1[x] = 1e-3;
+    q1[y] = -8e-4;
+    let mut r = vec![0.0; n];
+    fe.residual(t, &q1, &v1, &a1, &mut r).unwrap();
+    let mut xu = r.clone();
+    fe.solve_newton(&mut xu).unwrap();
+    fresh.factor_newton(t, &q1, &v1, &a1, ca, cv, cq).unwrap();
+    let mut xf = r.clone();
+    fresh.solve_newton(&mut xf).unwrap();
+    let big = xf.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let diff = |a: &[f64]| {
+        a.iter()
+            .zip(&xf)
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()))
+    };
+    // Woodbury identity vs refactorisation: round-off amplified by cond(S) ≈ 1e6.
+    assert!(diff(&xu) < 1e-8 * big, "{} vs {big}", diff(&xu));
+    // Without the update the solve is the stale one and differs at first order on the
+    // spring's DOFs.
+    fe.set_tangent_update(false);
+    fe.factor_newton(t, &q0, &v0, &a0, ca, cv, cq).unwrap();
+    fe.residual(t, &q1, &v1, &a1, &mut r).unwrap();
+    let mut xs = r.clone();
+    fe.solve_newton(&mut xs).unwrap();
+    let d = (xs[x] - xf[x]).abs().max((xs[y] - xf[y]).abs());
+    // (The spring adds ≈ 0.75 to a diagonal of ≈ 36 kg, disk included: a 2 % change.)
+    assert!(d > 1e-3 * xf[x].abs().max(xf[y].abs()), "{d} vs {}", xf[x]);
+}
+
+#[test]
+fn newton_matrix_of_a_rotor_is_factored_without_interchanges_accurately() {
+    // ROSS's rotor_example_with_damping (204 DOF), Newmark coefficients for h = 1e-4 s and
+    // 1e-3 s: the unpivoted factors pass the backward-error check and solve as the pivoted
+    // LU does.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/ross");
+    let model =
+        crate::model::Model::from_file(root.join("rotor_example_with_damping.toml")).unwrap();
+    let sys = RotorSystem::assemble(&model).unwrap();
+    let n = sys.n();
+    let opts = FeOptions {
+        speed: SpeedProfile::Constant(125.0),
+        ..Default::default()
+    };
+    let mut fe = FeTransient::new(&sys, &opts, vec![]).unwrap();
+    let z = vec![0.0; n];
+    for h in [1e-4, 1e-3] {
+        fe.factor_newton(0.0, &z, &z, &z, 1.0, 0.5 * h, 0.25 * h * h)
+            .unwrap();
+        assert!(fe.s_lu.is_plain(), "h = {h}");
+        let b = pseudo(n, 0.77, 1.0);
+        let mut x = b.clone();
+        fe.solve_newton(&mut x).unwrap();
+        let mut xp = b.clone();
+        fe.s.lu().unwrap().solve_in_place(&mut xp);
+        let big = xp.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let d = x
+            .iter()
+            .zip(&xp)
+            .fold(0.0f64, |m, (a, c)| m.max((a - c).abs()));
+        // Both backward stable: they differ by round-off times cond(S) (≲ 1e8 here).
+        assert!(d < 1e-8 * big, "h = {h}: {d} vs {big}");
+    }
+}
+
+#[test]
+fn bearing_added_mass_follows_the_speed_on_a_run_up() {
+    // Bearing added mass from a speed table (1 kg at 50 rad/s, 21 kg at 250 rad/s, coupled
+    // xy terms too): on a run-up, M a must use the mass at Ω(t), as the assembled M(Ω) does,
+    // and acceleration() must solve with it.
+    use crate::model::Coefficient::Table;
+    let mut model = examples::friswell_5_9_1(6);
+    let node = model.bearings[1].node;
+    let mut b = Bearing::isotropic(node, 1e6, 200.0, "fluid");
+    b.speeds = vec![50.0, 250.0];
+    b.m = [
+        Table(vec![1.0, 21.0]),
+        Table(vec![0.0, 2.0]),
+        Table(vec![0.0, -1.0]),
+        Table(vec![1.5, 16.0]),
+    ];
+    model.bearings[1] = b;
+    let sys = RotorSystem::assemble(&model).unwrap();
+    let n = sys.n();
+    let prof = SpeedProfile::Linear {
+        from: 50.0,
+        to: 250.0,
+        duration: 1.0,
+    };
+    let opts = FeOptions {
+        speed: prof,
+        ..Default::default()
+    };
+    let mut fe = FeTransient::new(&sys, &opts, vec![]).unwrap();
+    let z = vec![0.0; n];
+    let mut r = vec![0.0; n];
+    for t in [0.8, 0.1, 0.5] {
+        let a = pseudo(n, 0.37 + t, 3.0);
+        fe.residual(t, &z, &z, &a, &mut r).unwrap();
+        let dm = sys.matrices_at(prof.speed(t)).m;
+        let (mut worst, mut scale) = (0.0f64, 0.0f64);
+        for i in 0..n {
+            let ma: f64 = (0..n).map(|j| dm[(i, j)] * a[j]).sum();
+            worst = worst.max((r[i] - ma).abs());
+            scale = scale.max(ma.abs());
+        }
+        // Same products in another order: round-off.
+        assert!(worst < 1e-12 * scale, "t = {t}: {worst} vs {scale}");
+        // acceleration() solves the residual with the same mass.
+        let (q, v) = (pseudo(n, 0.9, 1e-5), pseudo(n, 1.9, 1e-3));
+        let mut acc = vec![0.0; n];
+        fe.acceleration(t, &q, &v, &mut acc).unwrap();
+        fe.residual(t, &q, &v, &acc, &mut r).unwrap();
+        let mut f = vec![0.0; n];
+        fe.residual(t, &q, &v, &z, &mut f).unwrap();
+        let fs = f.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let rs = r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        // Banded solve with cond(M) ~ 1e5: 1e-10 relative.
+        assert!(rs < 1e-10 * fs, "t = {t}: {rs} vs {fs}");
+    }
+}

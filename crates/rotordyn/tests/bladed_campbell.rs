@@ -1,0 +1,261 @@
+//! Bladed Campbell diagram: tracking through the veering of the brsb example (continuity,
+//! labels, adaptive subdivision) and critical speeds (refined crossings checked by
+//! independent modal solves, and against the plain rotor's with light blades).
+
+use rotordyn::analysis::bladed_campbell::{
+    bladed_campbell, bladed_campbell_with, BladedCampbellOptions, BladedCampbellResult,
+};
+use rotordyn::analysis::bladed_modal::{bladed_modal, BladedModalOptions, Frame};
+use rotordyn::analysis::campbell::{campbell, CampbellOptions};
+use rotordyn::analysis::ModeKind;
+use rotordyn::assembly::bladed::BladedSystem;
+use rotordyn::assembly::RotorSystem;
+use rotordyn::model::{examples, Model};
+use rotordyn::units::{linspace, rpm_to_rad_s};
+
+fn brsb() -> BladedSystem {
+    BladedSystem::from_lumped(examples::brsb().lumped.as_ref().unwrap()).unwrap()
+}
+
+fn run(sys: &BladedSystem, speeds: &[f64], opts: &BladedCampbellOptions) -> BladedCampbellResult {
+    bladed_campbell(sys, speeds, opts).unwrap()
+}
+
+fn opts(n: usize, orders: &[f64]) -> BladedCampbellOptions {
+    BladedCampbellOptions {
+        n_modes: n,
+        orders: orders.to_vec(),
+        ..Default::default()
+    }
+}
+
+#[test]
+fn tracks_stay_continuous_and_keep_their_labels_through_the_brsb_veering() {
+    let sys = brsb();
+    let speeds = linspace(0.0, rpm_to_rad_s(12000.0), 61);
+    let c = run(&sys, &speeds, &opts(12, &[1.0]));
+    let dw = speeds[1] - speeds[0];
+    for (t, tr) in c.modes.iter().enumerate() {
+        for i in 1..speeds.len() {
+            let (a, b) = (
+                tr.damped_frequency_rad_s[i - 1],
+                tr.damped_frequency_rad_s[i],
+            );
+            // In one frame the uncoupled families change with slopes within ±(1 + s): blade
+            // stiffening s = dω/dΩ < 1 here (measured ≤ 0.6), rotor modes seen from the other
+            // frame ±1 (the lumped rotor has no gyroscopics); veering branches interpolate
+            // between them. 2ΔΩ (6.7 Hz per 200 rpm) is far below the jumps of a swap at the
+            // veering (≈ 47 Hz) or of a frame change (Ω ≈ 133 Hz at 8000 rpm).
+            assert!(
+                (b - a).abs() <= 2.0 * dw,
+                "track {t} jumps {a} → {b} rad/s at {} rad/s",
+                speeds[i]
+            );
+            // Labels change only gradually: a nodal diameter stays, and a mode goes from
+            // blade to lateral (or back) only through `coupled`.
+            if let (Some(x), Some(y)) = (tr.nodal_diameter_at[i - 1], tr.nodal_diameter_at[i]) {
+                assert_eq!(x, y, "track {t} nodal diameter flips at {}", speeds[i]);
+            }
+            let (ka, kb) = (tr.kind_at[i - 1], tr.kind_at[i]);
+            let direct = matches!(
+                (ka, kb),
+                (ModeKind::Blade, ModeKind::Lateral) | (ModeKind::Lateral, ModeKind::Blade)
+            );
+            assert!(!direct, "track {t}: {ka:?} → {kb:?} at {}", speeds[i]);
+        }
+        assert!(tr.min_mac > 0.8, "track {t}: min MAC {}", tr.min_mac);
+    }
+    // The veering: two 1-ND forward branches, compared in the rotating frame, never cross
+    // and exchange their character (blade-dominated ↔ rotor-dominated).
+    let nd1: Vec<usize> = (0..c.modes.len())
+        .filter(|&t| {
+            c.modes[t].nodal_diameter_at.contains(&Some(1))
+                && c.modes[t].whirl == rotordyn::analysis::Whirl::Forward
+                && c.modes[t].blade_energy_fraction[0] > 1e-3
+        })
+        .collect();
+    assert_eq!(nd1.len(), 2, "{nd1:?}");
+    let (lo, hi) = (nd1[0], nd1[1]);
+    let rot = |t: usize, i: usize| c.modes[t].rotating_frequency_rad_s[i].unwrap();
+    let gap = (0..speeds.len())
+        .map(|i| rot(hi, i) - rot(lo, i))
+        .fold(f64::INFINITY, f64::min);
+    assert!(gap > 0.0, "branches cross: {gap}");
+    let be = |t: usize, i: usize| c.modes[t].blade_energy_fraction[i];
+    let last = speeds.len() - 1;
+    println!(
+        "veering: min gap {:.2} Hz; blade energy lower {:.3} → {:.3}, upper {:.3} → {:.3}",
+        gap / std::f64::consts::TAU,
+        be(lo, 0),
+        be(lo, last),
+        be(hi, 0),
+        be(hi, last)
+    );
+    assert!(be(lo, 0) > 0.9 && be(lo, last) < 0.2);
+    assert!(be(hi, 0) < 0.1 && be(hi, last) > 0.8);
+}
+
+#[test]
+fn subdivision_recovers_the_fine_grid_tracks_from_a_coarse_grid() {
+    let sys = brsb();
+    let fine = linspace(0.0, rpm_to_rad_s(12000.0), 61);
+    let coarse = linspace(0.0, rpm_to_rad_s(12000.0), 4);
+    let f = run(&sys, &fine, &opts(12, &[1.0]));
+    let c = run(&sys, &coarse, &opts(12, &[1.0]));
+    assert!(!c.subdivision_speeds_rad_s.is_empty());
+    for (t, (a, b)) in f.modes.iter().zip(&c.modes).enumerate() {
+        for (i, &w) in coarse.iter().enumerate() {
+            let j = fine
+                .iter()
+                .position(|&x| (x - w).abs() < 1e-9 * w.max(1.0))
+                .unwrap();
+            let (x, y) = (a.damped_frequency_rad_s[j], b.damped_frequency_rad_s[i]);
+            // The same modal solve at the same speed: equal unless the tracks differ.
+            assert!((x - y).abs() <= 1e-9 * x, "track {t} at {w}: {x} vs {y}");
+        }
+    }
+    // Without subdivision the 4000 rpm steps across the veering are ambiguous.
+    let none = BladedCampbellOptions {
+        max_subdivisions: 0,
+        ..opts(12, &[1.0])
+    };
+    let n = run(&sys, &coarse, &none);
+    let worst = n.modes.iter().map(|t| t.min_mac).fold(1.0, f64::min);
+    assert!(worst < 0.8, "{worst}");
+    assert!(n.notes.iter().any(|s| s.contains("ambiguous")));
+}
+
+#[test]
+fn critical_speeds_are_modal_solutions_on_the_order_lines() {
+    let sys = brsb();
+    let speeds = linspace(0.0, rpm_to_rad_s(12000.0), 61);
+    let c = run(&sys, &speeds, &opts(12, &[1.0, 4.0]));
+    assert!(c.critical_speeds.len() >= 6, "{}", c.critical_speeds.len());
+    // Both frames occur: rotor modes on 1× and 4× (inertial), blade modes on 4× (rotating).
+    assert!(c.critical_speeds.iter().any(|x| x.frame == Frame::Inertial));
+    assert!(c.critical_speeds.iter().any(|x| x.frame == Frame::Rotating));
+    let mo = BladedModalOptions {
+        n_modes: Some(20),
+        ..Default::default()
+    };
+    for cs in &c.critical_speeds {
+        assert!(cs.converged, "{cs:?}");
+        let kw = cs.order * cs.speed_rad_s;
+        // An independent modal solve at the reported speed has a mode whose frequency in the
+        // crossing's frame is k·Ω to the refinement tolerance (relative 1e-9) plus the
+        // round-off of two eigensolutions (1e-12).
+        let r = bladed_modal(&sys, cs.speed_rad_s, &mo).unwrap();
+        let best = r
+            .flexible()
+            .filter_map(|m| m.frequency_in(cs.frame))
+            .map(|f| (f - kw).abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(best <= (1e-9 + 1e-12) * kw, "{cs:?}: closest {best:e}");
+        // Engine order rule on four blades: reported for rotating-frame crossings only.
+        assert_eq!(
+            cs.engine_order_match.is_some(),
+            cs.frame == Frame::Rotating && cs.nodal_diameter.is_some()
+        );
+    }
+    // The grid does not decide the crossing: another grid finds the same speeds.
+    let other = linspace(0.0, rpm_to_rad_s(12000.0), 37);
+    let d = run(&sys, &other, &opts(12, &[1.0, 4.0]));
+    assert_eq!(c.critical_speeds.len(), d.critical_speeds.len());
+    for (a, b) in c.critical_speeds.iter().zip(&d.critical_speeds) {
+        assert_eq!(a.frame, b.frame);
+        // Both within 1e-9 of k·Ω on the same smooth branch: speeds agree to ~1e-9 / |1 − slope/k|.
+        assert!(
+            (a.speed_rad_s - b.speed_rad_s).abs() <= 1e-7 * a.speed_rad_s,
+            "{} vs {}",
+            a.speed_rad_s,
+            b.speed_rad_s
+        );
+    }
+    // The 1× critical speeds of the first bending pair (151 Hz at rest) are near 9040 rpm.
+    let first: Vec<_> = c
+        .critical_speeds
+        .iter()
+        .filter(|x| x.order == 1.0 && x.frame == Frame::Inertial && x.kind == ModeKind::Lateral)
+        .collect();
+    assert!(first.len() >= 2);
+    for x in &first[..2] {
+        assert!((x.speed_rpm - 9038.0).abs() < 5.0, "{}", x.speed_rpm);
+    }
+}
+
+/// Friswell 5.9.1 with 24 light blades on disk 2 (density `rho`).
+fn friswell_with_blades(rho: f64) -> Model {
+    let text = format!(
+        "{}\n[[blades]]\nnode = 4\ncount = 24\nlength = 0.1\nroot_radius = 0.175\n\
+         width_root = 0.01\nthickness_root = 0.03\nE = 211e9\nG = 81.2e9\nrho = {rho}\n\
+         elements = 4\n",
+        examples::FRISWELL_TOML
+    );
+    Model::from_toml_str(&text, "friswell+blades").unwrap()
+}
+
+#[test]
+fn light_blades_leave_the_plain_rotor_critical_speeds() {
+    let model = friswell_with_blades(7810.0e-4);
+    let rotor = RotorSystem::assemble(&model).unwrap();
+    let speeds = linspace(0.0, rpm_to_rad_s(8000.0), 41);
+    let build = |s: f64| BladedSystem::from_model(&model, &rotor, s);
+    let b = bladed_campbell_with(&build, &speeds, &opts(6, &[1.0]), &|| {}).unwrap();
+    let mut plain_model = model.clone();
+    plain_model.blades.clear();
+    let plain = RotorSystem::assemble(&plain_model).unwrap();
+    let p = campbell(
+        &plain,
+        &speeds,
+        &CampbellOptions {
+            n_modes: 6,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    // First-order perturbation: the blades add mass δm and polar inertia δJ = Σ S2 at the
+    // disk, which shift ω by at most ½ δm/m_disk or ½ δJ/Ip_disk relative (the disk's share
+    // of the modal kinetic energy is ≤ 1); the tolerance is twice that, for the blades'
+    // coupling terms (S1, P(N)) of the same order. Blade stiffness does not enter: their
+    // own modes are far above (≈ 84 kHz).
+    let sys0 = build(0.0).unwrap();
+    let m_blades: f64 = sys0.stages[0].blades.iter().map(|b| b.mass).sum();
+    let j_blades: f64 = sys0.stages[0].blades.iter().map(|b| b.s2).sum();
+    let tol = (m_blades / model.disks[1].mass).max(j_blades / model.disks[1].ip);
+    let inertial: Vec<_> = b
+        .critical_speeds
+        .iter()
+        .filter(|x| x.frame == Frame::Inertial)
+        .collect();
+    assert_eq!(inertial.len(), p.critical_speeds.len());
+    assert!(!p.critical_speeds.is_empty());
+    let mut worst = 0.0f64;
+    for (x, y) in inertial.iter().zip(&p.critical_speeds) {
+        let d = (x.speed_rad_s - y.speed_rad_s).abs() / y.speed_rad_s;
+        worst = worst.max(d);
+        assert!(
+            d <= tol,
+            "{} vs {} rad/s (tol {tol:e})",
+            x.speed_rad_s,
+            y.speed_rad_s
+        );
+    }
+    println!(
+        "light blades: {} critical speeds, worst relative difference {worst:e} (bound {tol:e})",
+        inertial.len()
+    );
+}
+
+#[test]
+fn bad_orders_and_thresholds_are_errors() {
+    let sys = brsb();
+    let s = [0.0, 100.0];
+    for o in [0.0, -1.0, f64::NAN] {
+        assert!(bladed_campbell(&sys, &s, &opts(4, &[o])).is_err());
+    }
+    let bad = BladedCampbellOptions {
+        mac_threshold: 1.5,
+        ..opts(4, &[1.0])
+    };
+    assert!(bladed_campbell(&sys, &s, &bad).is_err());
+}
