@@ -3,6 +3,9 @@
 use rotordyn::analysis::blade_alone::{blade_fan, blade_modes};
 use rotordyn::elements::blade::{blade_matrices, BladeGeometry, Direction};
 
+mod cantilever;
+use cantilever::southwell_analytic;
+
 const E: f64 = 2.0e11;
 const G: f64 = 7.7e10;
 const RHO: f64 = 7800.0;
@@ -309,36 +312,6 @@ fn fan_is_monotone_for_flapwise_and_validates_input() {
     assert!(blade_modes(&none, Direction::InPlane, 0.0, 1).is_err());
     assert!(blade_fan(&g, Direction::InPlane, &speeds, 0).is_err());
     assert!(blade_modes(&g, Direction::InPlane, f64::NAN, 1).is_err());
-}
-
-/// Southwell coefficient dω̄²/dT² at T = 0 of mode `m` of the uniform Euler–Bernoulli
-/// cantilever from its analytic mode shape: ∫[δ(1 − ξ) + (1 − ξ²)/2] φ'² dξ / ∫φ² dξ.
-fn southwell_analytic(beta: f64, delta: f64) -> f64 {
-    let sigma = (beta.cosh() + beta.cos()) / (beta.sinh() + beta.sin());
-    let phi = |x: f64| {
-        let b = beta * x;
-        b.cosh() - b.cos() - sigma * (b.sinh() - b.sin())
-    };
-    let dphi = |x: f64| {
-        let b = beta * x;
-        beta * (b.sinh() + b.sin() - sigma * (b.cosh() - b.cos()))
-    };
-    // Composite Simpson, 4000 panels: error ~1e-14 for these smooth integrands.
-    let n = 4000;
-    let (mut num, mut den) = (0.0, 0.0);
-    for i in 0..=n {
-        let x = i as f64 / n as f64;
-        let w = if i == 0 || i == n {
-            1.0
-        } else if i % 2 == 1 {
-            4.0
-        } else {
-            2.0
-        };
-        num += w * (delta * (1.0 - x) + 0.5 * (1.0 - x * x)) * dphi(x).powi(2);
-        den += w * phi(x).powi(2);
-    }
-    num / den
 }
 
 #[test]

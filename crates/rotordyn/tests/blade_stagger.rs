@@ -8,6 +8,9 @@ use rotordyn::elements::blade::{
     blade_matrices, staggered_blade_matrices, BladeDof, BladeGeometry, BladeMatrices, Direction,
 };
 
+mod cantilever;
+use cantilever::southwell_analytic;
+
 const E: f64 = 2.0e11;
 const G: f64 = 7.7e10;
 const RHO: f64 = 7800.0;
@@ -172,36 +175,6 @@ fn a_square_section_ignores_the_stagger_even_when_rotating() {
             assert!((a - b).abs() < 1e-10 * b, "β = {deg}°: {a} vs {b}");
         }
     }
-}
-
-/// Southwell coefficient ∫[δ(1 − ξ) + (1 − ξ²)/2] φ'² dξ / ∫φ² dξ of the uniform
-/// Euler–Bernoulli cantilever's mode with root β_k (analytic shape).
-fn southwell_analytic(beta: f64, delta: f64) -> f64 {
-    let sigma = (beta.cosh() + beta.cos()) / (beta.sinh() + beta.sin());
-    let phi = |x: f64| {
-        let b = beta * x;
-        b.cosh() - b.cos() - sigma * (b.sinh() - b.sin())
-    };
-    let dphi = |x: f64| {
-        let b = beta * x;
-        beta * (b.sinh() + b.sin() - sigma * (b.cosh() - b.cos()))
-    };
-    // Composite Simpson, 4000 panels: error ~1e-14 for these smooth integrands.
-    let n = 4000;
-    let (mut num, mut den) = (0.0, 0.0);
-    for i in 0..=n {
-        let x = i as f64 / n as f64;
-        let w = if i == 0 || i == n {
-            1.0
-        } else if i % 2 == 1 {
-            4.0
-        } else {
-            2.0
-        };
-        num += w * (delta * (1.0 - x) + 0.5 * (1.0 - x * x)) * dphi(x).powi(2);
-        den += w * phi(x).powi(2);
-    }
-    num / den
 }
 
 #[test]

@@ -270,8 +270,8 @@ fn refine_crossing(
     solver: &EigenSolver,
     sys: &RotorSystem,
     order: f64,
-    mut a: (f64, f64),
-    mut b: (f64, f64),
+    a: (f64, f64),
+    b: (f64, f64),
     shape: &[c64],
     mo: &ModalOptions,
 ) -> Result<(f64, Mode)> {
@@ -281,34 +281,66 @@ fn refine_crossing(
             .cloned()
             .expect("at least one flexible mode")
     };
-    let mut side = 0i8;
+    let mut bracket = Illinois::new(a, b);
     let mut best = None;
     for _ in 0..30 {
-        let w = if a.1 == b.1 {
-            0.5 * (a.0 + b.0)
-        } else {
-            a.0 + (b.0 - a.0) * a.1 / (a.1 - b.1)
-        };
+        let w = bracket.next_point();
         let m = pick(&modal_with(solver, sys, w, mo)?);
         let g = m.damped_frequency_rad_s - order * w;
-        let done = (b.0 - a.0).abs() < 1e-10 * w.max(1.0) || g.abs() < 1e-11 * w.max(1.0);
+        let done = bracket.width() < 1e-10 * w.max(1.0) || g.abs() < 1e-11 * w.max(1.0);
         best = Some((w, m));
         if done {
             break;
         }
-        if (g > 0.0) == (a.1 > 0.0) {
-            a = (w, g);
-            if side == -1 {
-                b.1 *= 0.5;
-            }
-            side = -1;
-        } else {
-            b = (w, g);
-            if side == 1 {
-                a.1 *= 0.5;
-            }
-            side = 1;
-        }
+        bracket.update(w, g);
     }
     Ok(best.expect("at least one iteration"))
+}
+
+/// A sign-change bracket [(x_a, g_a), (x_b, g_b)] refined by the Illinois variant of
+/// regula falsi (the retained end's value is halved when the same end is kept twice).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Illinois {
+    a: (f64, f64),
+    b: (f64, f64),
+    side: i8,
+}
+
+impl Illinois {
+    /// The bracket between `a` and `b`, each (x, g(x)) with g of opposite signs.
+    pub(crate) fn new(a: (f64, f64), b: (f64, f64)) -> Illinois {
+        Illinois { a, b, side: 0 }
+    }
+
+    /// The next point to evaluate: the secant root, or the midpoint for equal values.
+    pub(crate) fn next_point(&self) -> f64 {
+        let (a, b) = (self.a, self.b);
+        if a.1 == b.1 {
+            0.5 * (a.0 + b.0)
+        } else {
+            a.0 + (b.0 - a.0) * a.1 / (a.1 - b.1)
+        }
+    }
+
+    /// Width |x_b − x_a| of the bracket.
+    pub(crate) fn width(&self) -> f64 {
+        (self.b.0 - self.a.0).abs()
+    }
+
+    /// Replaces the end with the same sign as g(x) = `g` by (x, g).
+    pub(crate) fn update(&mut self, x: f64, g: f64) {
+        if (g > 0.0) == (self.a.1 > 0.0) {
+            self.a = (x, g);
+            if self.side == -1 {
+                self.b.1 *= 0.5;
+            }
+            self.side = -1;
+        } else {
+            self.b = (x, g);
+            if self.side == 1 {
+                self.a.1 *= 0.5;
+            }
+            self.side = 1;
+        }
+    }
 }

@@ -176,22 +176,26 @@ fn solve_stage<S: SecondOrderSystem + ?Sized>(
         for it in 0..o.newton_max_iter {
             sys.residual(ti, &w.qs[i], &w.vs[i], &w.acc[i], &mut w.r)?;
             stats.evaluations += 1;
-            for x in w.r.iter_mut() {
-                *x = -*x;
-            }
+            // The solve is linear and rounding is sign-symmetric: solving with r and
+            // subtracting gives bitwise the correction −J⁻¹r.
             sys.solve_newton(&mut w.r)?;
             stats.newton_iterations += 1;
             let mut s = 0.0;
-            // Weights at the current stage iterate (as the error norm).
-            let stage = w.qs[i].iter().zip(&w.vs[i]);
-            for ((ak, &d), (&qk, &vk)) in w.acc[i].iter_mut().zip(&w.r).zip(stage) {
+            // Weights at the current stage iterate (as the error norm); the stage values
+            // are then updated in the same pass (as `set`).
+            let stage = w.qs[i].iter_mut().zip(w.vs[i].iter_mut());
+            let hat = w.qhat.iter().zip(&w.vhat);
+            for (((ak, &dn), (qk, vk)), (&qh, &vh)) in
+                w.acc[i].iter_mut().zip(&w.r).zip(stage).zip(hat)
+            {
+                let d = -dn;
                 *ak += d;
                 let eq = hg * hg * d / (o.atol + o.rtol * qk.abs());
                 let ev = hg * d / (o.atol_v + o.rtol * vk.abs());
                 s += eq * eq + ev * ev;
+                *vk = vh + hg * *ak;
+                *qk = qh + hg * *vk;
             }
-
-            set(w);
             let corr = (s / (2 * n).max(1) as f64).sqrt();
             if !corr.is_finite() {
                 return Ok(Err(worst(w)));

@@ -851,38 +851,4 @@ mod tests {
         assert_eq!(default_basis_size(2, 1000), 22);
         assert_eq!(default_basis_size(12, 30), 30);
     }
-
-    /// Timing of dense vs reduced solvers: `cargo test --release -p rotordyn --lib
-    /// reduced::tests::timing -- --ignored --nocapture`.
-    #[test]
-    #[ignore]
-    fn timing() {
-        use std::time::Instant;
-        for elements in [60, 120] {
-            let sys = RotorSystem::assemble(&examples::friswell_5_9_1(elements)).unwrap();
-            let n = sys.n();
-            let (m, d, k) = damping(&sys, 800.0);
-            let t = Instant::now();
-            let basis = ReducedBasis::new(
-                &m,
-                &[sys.matrices_at(0.0).k, sys.matrices_at(800.0).k],
-                default_basis_size(12, n),
-            )
-            .unwrap();
-            let t_basis = t.elapsed();
-            let reps = 10;
-            let t = Instant::now();
-            for _ in 0..reps {
-                std::hint::black_box(lowest_quadratic_eigen(&m, &d, &k, 12, &basis).unwrap());
-            }
-            let t_red = t.elapsed() / reps;
-            let t = Instant::now();
-            std::hint::black_box(dense_quadratic_eigen(&m, &d, &k).unwrap());
-            let t_dense = t.elapsed();
-            eprintln!(
-                "n = {n}: basis ({} vectors) {t_basis:?}, reduced per speed {t_red:?}, dense {t_dense:?}",
-                basis.len()
-            );
-        }
-    }
 }

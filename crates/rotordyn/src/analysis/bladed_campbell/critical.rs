@@ -13,7 +13,7 @@ use serde::Serialize;
 
 use super::{log_dec, BladedCampbellOptions, BladedTrack, Solve};
 use crate::analysis::bladed_modal::{BladedMode, Frame};
-use crate::analysis::campbell::mac;
+use crate::analysis::campbell::{mac, Illinois};
 use crate::analysis::modal::{ModeKind, Whirl};
 use crate::error::Result;
 
@@ -190,7 +190,6 @@ fn refine(
     j: &Job,
     reference: &BladedMode,
 ) -> Result<(f64, BladedMode, f64, bool)> {
-    let (mut a, mut b) = (j.a, j.b);
     let pick = |w: f64| -> Result<Option<(BladedMode, f64)>> {
         let modes = solve.flexible(w)?;
         Ok(modes
@@ -201,14 +200,10 @@ fn refine(
                     .total_cmp(&mac(&y.0.weighted_shape, &reference.weighted_shape))
             }))
     };
-    let mut side = 0i8;
+    let mut bracket = Illinois::new(j.a, j.b);
     let mut best: Option<(f64, BladedMode, f64)> = None;
     for _ in 0..40 {
-        let w = if a.1 == b.1 {
-            0.5 * (a.0 + b.0)
-        } else {
-            a.0 + (b.0 - a.0) * a.1 / (a.1 - b.1)
-        };
+        let w = bracket.next_point();
         let Some((m, f)) = pick(w)? else { break };
         let g = f - j.order * w;
         let tol = REFINE_TOL * (j.order * w).max(1.0);
@@ -219,24 +214,12 @@ fn refine(
             let (w, m, g) = best.expect("set above");
             return Ok((w, m, g, true));
         }
-        if (b.0 - a.0).abs() < 1e-12 * w.abs().max(1.0) {
+        if bracket.width() < 1e-12 * w.abs().max(1.0) {
             // The bracket is at round-off: g jumps here (e.g. Floquet step counts change
             // with speed); report the best point, flagged by its residual.
             break;
         }
-        if (g > 0.0) == (a.1 > 0.0) {
-            a = (w, g);
-            if side == -1 {
-                b.1 *= 0.5;
-            }
-            side = -1;
-        } else {
-            b = (w, g);
-            if side == 1 {
-                a.1 *= 0.5;
-            }
-            side = 1;
-        }
+        bracket.update(w, g);
     }
     match best {
         Some((w, m, g)) => {

@@ -13,19 +13,17 @@ use crate::assembly::bladed::{BladedSystem, PeriodicMatrices};
 const SAMPLES: usize = 5;
 
 /// The varying entries of M, C, K, f at one constant speed, grouped by column: entry k has
-/// row `rows[k]` and value a0 + a1 cos η + b1 sin η + a2 cos 2η + b2 sin 2η from
-/// `coef[k] = [a0, a1, b1, a2, b2]`.
+/// row `entries[k].0` and value a0 + a1 cos η + b1 sin η + a2 cos 2η + b2 sin 2η from
+/// `coef[entries[k].1] = [a0, a1, b1, a2, b2]`.
 #[derive(Debug, Clone)]
 pub(super) struct Harmonic {
     /// (matrix 0/1/2 = M/C/K or 3 = f, column, first entry, end of entries).
     cols: Vec<(u8, usize, usize, usize)>,
-    rows: Vec<usize>,
-    /// Index of each entry's coefficients in `coef` (equal entries, e.g. the two halves of
-    /// the symmetric mass coupling, share them).
-    which: Vec<usize>,
+    /// Per entry: its row and the index of its coefficients in `coef` (equal entries, e.g.
+    /// the two halves of the symmetric mass coupling, share them), packed to halve the loads.
+    entries: Vec<(u32, u32)>,
+    /// Distinct coefficient sets [a0, a1, b1, a2, b2].
     coef: Vec<[f64; SAMPLES]>,
-    /// Values of `coef` at the last angle (work buffer).
-    vals: Vec<f64>,
 }
 
 fn fourier(e: &[f64; SAMPLES]) -> [f64; SAMPLES] {
@@ -92,7 +90,7 @@ impl Harmonic {
         // Share equal coefficient sets (bitwise).
         let mut uniq: Vec<[f64; SAMPLES]> = Vec::new();
         let mut index = std::collections::HashMap::new();
-        let which = coef
+        let which: Vec<usize> = coef
             .iter()
             .map(|c| {
                 let key: [u64; SAMPLES] = c.map(f64::to_bits);
@@ -102,11 +100,15 @@ impl Harmonic {
                 })
             })
             .collect();
+        // Rows and coefficient indices fit in u32 (n and the entry count are far smaller).
+        let entries = rows
+            .iter()
+            .zip(&which)
+            .map(|(&i, &k)| Some((u32::try_from(i).ok()?, u32::try_from(k).ok()?)))
+            .collect::<Option<Vec<_>>>()?;
         let mut h = Harmonic {
             cols,
-            rows,
-            which,
-            vals: vec![0.0; uniq.len()],
+            entries,
             coef: uniq,
         };
         let (mut pm, mut f) = samples.into_iter().next().expect("five samples");
@@ -153,10 +155,7 @@ impl Harmonic {
     pub fn eval_into(&mut self, eta: f64, pm: &mut PeriodicMatrices, f: &mut [f64]) {
         let (s1, c1) = eta.sin_cos();
         let (s2, c2) = (2.0 * s1 * c1, c1 * c1 - s1 * s1);
-        let vals = &mut self.vals;
-        for (v, co) in vals.iter_mut().zip(&self.coef) {
-            *v = co[0] + co[1] * c1 + co[2] * s1 + co[3] * c2 + co[4] * s2;
-        }
+        let coef = &self.coef;
         for &(m, j, lo, hi) in &self.cols {
             let col = match m {
                 0 => pm.m.col_as_slice_mut(j),
@@ -164,14 +163,15 @@ impl Harmonic {
                 2 => pm.k.col_as_slice_mut(j),
                 _ => &mut *f,
             };
-            for (&i, &k) in self.rows[lo..hi].iter().zip(&self.which[lo..hi]) {
-                col[i] = vals[k];
+            for &(i, k) in &self.entries[lo..hi] {
+                let co = &coef[k as usize];
+                col[i as usize] = co[0] + co[1] * c1 + co[2] * s1 + co[3] * c2 + co[4] * s2;
             }
         }
     }
 
     /// Number of entries that vary with the angle.
     pub fn len(&self) -> usize {
-        self.rows.len()
+        self.entries.len()
     }
 }
