@@ -47,10 +47,10 @@ def check_port(b, d):
         q, v = np.array(cs["q"]), np.array(cs["v"])
         for fo in cs["forces"]:
             dofs, ref = fo["dofs"], np.array(fo["f"])
-            if fo["label"].startswith("sfd"):
+            if fo["kind"] == "sfd":
                 got = b.sfd_force(q[dofs], v[dofs])
             else:
-                i = int(fo["label"].split()[-1]) - 1
+                i = fo["blade"]
                 got = b.blade_rub_force(cs["angle"], cs["speed"], d["blade_rub"]["hub_angles"][i], q[dofs], v[dofs])
             scale = max(np.abs(ref).max(), 1e-300)
             worst = max(worst, np.abs(np.array(got) - ref).max() / scale if np.abs(ref).max() > 0 else np.abs(got).max())

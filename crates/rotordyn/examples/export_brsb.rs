@@ -1,4 +1,4 @@
-//! The seed paper's lumped blade–rotor–bearing model (`examples::brsb()`) with two
+//! The seed paper's lumped blade–rotor–bearing model (`examples::brsb_rub_benchmark()`) with two
 //! squeeze-film dampers (stations 1 and 3) and blade-tip/casing rub on every blade, for the
 //! scipy comparison `bench/scipy/bench_brsb.py`:
 //! writes the constant pieces (rotor m, c, g, k, blade matrices, coupling vectors,
@@ -14,15 +14,16 @@
 //! take the reference from an earlier export of the same run)
 
 use rotordyn::assembly::bladed::BladedSystem;
-use rotordyn::elements::blade_rub::{BladeRub, BladeRubParams, BladeTip};
-use rotordyn::elements::contact::{Penalty, DEFAULT_DAMPING_DEPTH};
+use rotordyn::assembly::nonlinear_build::build_lumped_nonlinear;
+use rotordyn::elements::blade_rub::BladeRubParams;
 use rotordyn::elements::nonlinear::{evaluate_owned, NlInput, NonlinearElement};
-use rotordyn::elements::rub::{Friction, DEFAULT_V_EPS};
-use rotordyn::elements::sfd::{Sfd, SfdParams};
+use rotordyn::elements::sfd::SfdParams;
 use rotordyn::integrate::bladed::BladedTransient;
 use rotordyn::integrate::{dopri5, hht, DopriOptions, HhtOptions, OutputSpec, SpeedProfile};
 use rotordyn::integrate::{sdirk, SdirkOptions};
 use rotordyn::integrate::{SecondOrderSystem, TransientResult};
+use rotordyn::model::nonlinear::CasingGap;
+use rotordyn::model::Model;
 use serde_json::{json, Value};
 use std::time::Instant;
 
@@ -40,50 +41,24 @@ fn mat(m: &faer::Mat<f64>) -> Value {
         .collect::<Vec<_>>())
 }
 
-fn sfd_params() -> SfdParams {
-    // Aero-engine-sized damper: R 50 mm, L 20 mm, c 0.2 mm, oil 0.01 Pa·s, π-film, housing
-    // contact 1e8 N/m; the lumped model's bearing springs kb1, kb3 act as centring springs.
-    SfdParams::new(0.05, 0.02, 2e-4, 0.01, 1e8)
+/// The SFD parameters of the benchmark model (both dampers alike).
+fn sfd_params(model: &Model) -> SfdParams {
+    model.nonlinear.sfd[0].params.clone()
 }
 
-fn rub_params() -> BladeRubParams {
-    BladeRubParams {
-        clearance: 2e-5,
-        contact: Penalty {
-            stiffness: 2e6,
-            damping: 0.0,
-            depth: DEFAULT_DAMPING_DEPTH,
-        },
-        friction: 0.1,
-        model: Friction::Smooth,
-        v_eps: DEFAULT_V_EPS,
-        // Casing centre 15 µm below the rotor axis: local rub at the bottom (gravity sag).
-        offset: [0.0, -1.5e-5],
-        ovality: 0.0,
-        ovality_angle: 0.0,
+/// The casing parameters of the benchmark model, with the clearance set from its gap.
+fn rub_params(model: &Model) -> BladeRubParams {
+    let spec = &model.nonlinear.blade_rub[0];
+    let mut p = spec.params.clone();
+    if let CasingGap::Clearance(c) = spec.gap {
+        p.clearance = c;
     }
+    p
 }
 
-fn elements(sys: &BladedSystem, tip_radius: f64) -> Vec<Box<dyn NonlinearElement>> {
-    let mut nl: Vec<Box<dyn NonlinearElement>> = vec![
-        Box::new(Sfd::new("sfd 1", [0, 1], None, sfd_params())),
-        Box::new(Sfd::new("sfd 3", [5, 6], None, sfd_params())),
-    ];
-    let st = &sys.stages[0];
-    for (b, bl) in st.blades.iter().enumerate() {
-        let tip = BladeTip {
-            dofs: [st.x, st.y, st.phi, sys.blade_offset(0, b) + bl.n() - 2],
-            hub_angle: st.angles[b],
-            tip_radius,
-            in_plane: true,
-        };
-        nl.push(Box::new(BladeRub::new(
-            &format!("rub blade {}", b + 1),
-            tip,
-            rub_params(),
-        )));
-    }
-    nl
+/// SFDs at stations 1 and 3 and tip rub on every blade, built from the model's tables.
+fn elements(model: &Model, sys: &BladedSystem) -> Vec<Box<dyn NonlinearElement>> {
+    build_lumped_nonlinear(model, sys).expect("nonlinear elements")
 }
 
 fn main() {
@@ -96,7 +71,7 @@ fn main() {
         .split(',')
         .filter_map(|s| s.parse().ok())
         .collect();
-    let model = rotordyn::model::examples::brsb();
+    let model = rotordyn::model::examples::brsb_rub_benchmark();
     let lumped = model.lumped.as_ref().expect("lumped");
     let row = lumped.blades.as_ref().expect("blades");
     let tip_radius = row.geometry.root_radius + row.geometry.length;
@@ -128,9 +103,9 @@ fn main() {
         .iter()
         .map(|e| json!({"x": e.x, "y": e.y, "phi": e.phi, "me": e.me, "me2": e.me2, "phase": e.phase}))
         .collect();
-    let sp = sfd_params();
-    let rp = rub_params();
-    let nl = elements(&sys, tip_radius);
+    let sp = sfd_params(&model);
+    let rp = rub_params(&model);
+    let nl = elements(&model, &sys);
 
     // Check values: matrices and forcing at one instant; element forces at a few states.
     let (a0, w0, al0) = (0.7, speed, 30.0);
@@ -151,7 +126,8 @@ fn main() {
     let mut checks = Vec::new();
     for (k, (q, v)) in states.iter().enumerate() {
         let mut forces = Vec::new();
-        for el in &nl {
+        let n_sfd = model.nonlinear.sfd.len();
+        for (e, el) in nl.iter().enumerate() {
             let d = el.dofs();
             let lq: Vec<f64> = d.iter().map(|&i| q[i]).collect();
             let lv: Vec<f64> = d.iter().map(|&i| v[i]).collect();
@@ -163,7 +139,15 @@ fn main() {
                 v: &lv,
             };
             let (f, _, _) = evaluate_owned(el.as_ref(), &inp);
-            forces.push(json!({"label": el.label(), "dofs": d, "f": f}));
+            // build_lumped_nonlinear's order: the SFDs, then one rub per blade.
+            let (kind, blade) = if e < n_sfd {
+                ("sfd", None)
+            } else {
+                ("blade_rub", Some(e - n_sfd))
+            };
+            forces.push(
+                json!({"label": el.label(), "kind": kind, "blade": blade, "dofs": d, "f": f}),
+            );
         }
         checks.push(
             json!({"angle": 0.3 + k as f64, "speed": speed, "q": q, "v": v, "forces": forces}),
@@ -174,14 +158,14 @@ fn main() {
     let out = OutputSpec::uniform(0.0, duration, 1);
     let zero = vec![0.0; n];
     if args.iter().any(|a| a == "--eval-rate") {
-        eval_rate(&sys, lumped, speed, tip_radius, &states[1]);
+        eval_rate(&model, &sys, lumped, speed, &states[1]);
         return;
     }
     let make = || {
         BladedTransient::new(
             BladedSystem::from_lumped(lumped).unwrap(),
             SpeedProfile::Constant(speed),
-            elements(&sys, tip_radius),
+            elements(&model, &sys),
         )
         .expect("transient")
     };
@@ -332,16 +316,16 @@ fn main() {
 /// Prints evaluations per second of `acceleration`, `residual` and `factor_newton` +
 /// `solve_newton` on the benchmark system at one state (`--eval-rate`).
 fn eval_rate(
+    model: &Model,
     sys: &BladedSystem,
     lumped: &rotordyn::model::lumped::LumpedModel,
     speed: f64,
-    tip_radius: f64,
     (q, v): &(Vec<f64>, Vec<f64>),
 ) {
     let mut s = BladedTransient::new(
         BladedSystem::from_lumped(lumped).unwrap(),
         SpeedProfile::Constant(speed),
-        elements(sys, tip_radius),
+        elements(model, sys),
     )
     .expect("transient");
     let n = sys.n();

@@ -4,12 +4,11 @@
 
 use rotordyn::analysis::unbalance::Unbalance;
 use rotordyn::assembly::bladed::BladedSystem;
+use rotordyn::assembly::nonlinear_build::build_lumped_nonlinear;
 use rotordyn::assembly::{Dof, RotorSystem};
-use rotordyn::elements::blade_rub::{BladeRub, BladeRubParams, BladeTip};
-use rotordyn::elements::contact::{Penalty, DEFAULT_DAMPING_DEPTH};
+use rotordyn::elements::contact::Penalty;
 use rotordyn::elements::nonlinear::NonlinearElement;
 use rotordyn::elements::rub::{Friction, Rub, RubParams, DEFAULT_V_EPS};
-use rotordyn::elements::sfd::{Sfd, SfdParams};
 use rotordyn::integrate::bladed::BladedTransient;
 use rotordyn::integrate::{
     dopri5, hht, sdirk, DopriOptions, FeOptions, FeTransient, HhtOptions, OutputSpec, SdirkOptions,
@@ -413,39 +412,9 @@ fn agrees_with_dopri5_on_rub() {
 /// The scipy benchmark problem (examples/export_brsb.rs): the lumped BRSB model with
 /// π-film SFDs at stations 1 and 3 and tip rub on every blade, 1000 rad/s, from rest.
 fn brsb() -> BladedTransient {
-    let lumped = examples::brsb().lumped.unwrap();
-    let row = lumped.blades.as_ref().unwrap();
-    let tip_radius = row.geometry.root_radius + row.geometry.length;
-    let sys = BladedSystem::from_lumped(&lumped).unwrap();
-    let sfd = || SfdParams::new(0.05, 0.02, 2e-4, 0.01, 1e8);
-    let mut nl: Vec<Box<dyn NonlinearElement>> = vec![
-        Box::new(Sfd::new("sfd 1", [0, 1], None, sfd())),
-        Box::new(Sfd::new("sfd 3", [5, 6], None, sfd())),
-    ];
-    let st = &sys.stages[0];
-    for (b, bl) in st.blades.iter().enumerate() {
-        let tip = BladeTip {
-            dofs: [st.x, st.y, st.phi, sys.blade_offset(0, b) + bl.n() - 2],
-            hub_angle: st.angles[b],
-            tip_radius,
-            in_plane: true,
-        };
-        let p = BladeRubParams {
-            clearance: 2e-5,
-            contact: Penalty {
-                stiffness: 2e6,
-                damping: 0.0,
-                depth: DEFAULT_DAMPING_DEPTH,
-            },
-            friction: 0.1,
-            model: Friction::Smooth,
-            v_eps: DEFAULT_V_EPS,
-            offset: [0.0, -1.5e-5],
-            ovality: 0.0,
-            ovality_angle: 0.0,
-        };
-        nl.push(Box::new(BladeRub::new(&format!("rub {b}"), tip, p)));
-    }
+    let model = examples::brsb_rub_benchmark();
+    let sys = BladedSystem::from_lumped(model.lumped.as_ref().unwrap()).unwrap();
+    let nl = build_lumped_nonlinear(&model, &sys).unwrap();
     BladedTransient::new(sys, SpeedProfile::Constant(1000.0), nl).unwrap()
 }
 

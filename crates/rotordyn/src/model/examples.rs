@@ -230,5 +230,23 @@ fn brsb_nonlinear() -> super::nonlinear::NonlinearSpecs {
     }
 }
 
+/// [`brsb`] as the transient benchmark of docs/benchmarks.md (scipy comparison): housing
+/// contact 1e8 N/m in both SFDs, and a tighter casing (clearance 20 µm, centre 15 µm below
+/// the axis, friction 0.1) so that the blades touch it within ten revolutions.
+pub fn brsb_rub_benchmark() -> Model {
+    use super::nonlinear::CasingGap;
+    use crate::elements::sfd::SfdParams;
+    let mut m = brsb();
+    for s in &mut m.nonlinear.sfd {
+        s.params = SfdParams::new(0.05, 0.02, 2e-4, 0.01, 1e8);
+    }
+    for r in &mut m.nonlinear.blade_rub {
+        r.gap = CasingGap::Clearance(2e-5);
+        r.params.friction = 0.1;
+        r.params.offset = [0.0, -1.5e-5];
+    }
+    m
+}
+
 /// Native TOML text of [`brsb`], as written by `rotordyn example brsb`.
 pub const BRSB_TOML: &str = include_str!("../../../../examples/brsb.toml");
