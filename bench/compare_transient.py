@@ -6,7 +6,8 @@
 1. Rub on rotor_example_with_damping (204 DOF), 10 000 steps of 1e-4 s:
    ROSS `run_rubbing` (bench/ross/bench_rubbing.py, Newmark, direct and num_modes=12) against
    `cargo run --release -p rotordyn --example bench_transient` (HHT-α with α = 0 = Newmark
-   average acceleration, fixed step; Craig-Bampton 12 modes; adaptive HHT-α).
+   average acceleration, fixed step; the same with lagged rub forces, ROSS's own scheme;
+   Craig-Bampton 12 modes; adaptive HHT-α).
 2. Lumped BRSB model with two SFDs and blade-tip rub: scipy solve_ivp RK45 and Radau
    (bench/scipy/bench_brsb.py) against rotordyn DOPRI5, HHT-α and SDIRK (L-stable ESDIRK of
    order 4; `--sdirk-rtols`) (`--example export_brsb`, which also exports the model), same
@@ -75,6 +76,13 @@ def main():
                 newton = (f" (Newton stopping {o['newton_error_m']:.0e} m)" if "newton_error_m" in o else "")
                 rows.append(("rotor_example_with_damping", 204, label, ms(full["best_s"]), ms(o["best_s"]),
                              full["best_s"] / o["best_s"], f"ROSS {amp(full)}; ours {amp(o)}{err(o)}{newton}"))
+            if "newmark_lagged_10000" in oc:
+                # The same algorithm as ROSS: Newmark with the rub force of the previous step.
+                o = oc["newmark_lagged_10000"]
+                rows.append(("rotor_example_with_damping", 204,
+                             "rub, 10 000 Newmark steps, lagged rub force on both sides (the same algorithm)",
+                             ms(full["best_s"]), ms(o["best_s"]), full["best_s"] / o["best_s"],
+                             f"ROSS {amp(full)}; ours {amp(o)}{err(o)}"))
             for key, o in oc.items():
                 if key.startswith("newmark_fixed_10000_cb") and "best_s" in red:
                     rows.append(("rotor_example_with_damping", f"204 → {o['dofs']}",

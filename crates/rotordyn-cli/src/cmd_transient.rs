@@ -7,7 +7,6 @@ use anyhow::{bail, Context, Result};
 use rotordyn::analysis::transient::{
     run_bladed, run_fe, summarize, Method, PostOptions, TransientOptions, TransientRun,
 };
-use rotordyn::analysis::unbalance::Unbalance;
 use rotordyn::assembly::bladed::BladedSystem;
 use rotordyn::assembly::nonlinear_build::{
     build_lumped_nonlinear, build_model_blade_rubs, build_nonlinear,
@@ -58,9 +57,17 @@ pub struct TransientArgs {
     /// HHT-α numerical dissipation α ∈ [−1/3, 0].
     #[arg(long, default_value_t = -0.05, allow_negative_numbers = true)]
     alpha: f64,
+    /// HHT-α with lagged nonlinear forces (ROSS's scheme): each step's nonlinear forces from
+    /// the state at its start, one linear solve per step; first order in the step (FE models).
+    #[arg(long)]
+    lagged_force: bool,
     /// Unbalance NODE:MAGNITUDE_KGM[:PHASE_DEG] (repeatable; phase from x toward y).
     #[arg(long = "unbalance", value_name = "NODE:KGM:DEG")]
     unbalances: Vec<String>,
+    /// Harmonic force NODE:DOF:AMPLITUDE:FREQUENCY[:PHASE_DEG], F = A cos(ωt + φ), A 0-peak in
+    /// N (N·m on rx, ry, rz), frequency with a unit: 25hz, 157rad/s, 1500rpm (repeatable).
+    #[arg(long = "force", value_name = "NODE:DOF:A:FREQ:DEG")]
+    forces: Vec<String>,
     /// Gravity along −y (9.80665 m/s²); the run starts from the static equilibrium.
     #[arg(long)]
     gravity: bool,
@@ -98,37 +105,6 @@ fn parse_seconds(text: &str, arg: &str) -> Result<f64> {
         Ok(v) if v.is_finite() && v > 0.0 => Ok(v * scale),
         _ => bail!("{arg} '{text}': expected a positive time in seconds, e.g. 2s, 500ms or 1e-5"),
     }
-}
-
-/// Parses NODE:MAGNITUDE_KGM[:PHASE_DEG].
-fn parse_unbalance(text: &str) -> Result<Unbalance> {
-    let p: Vec<&str> = text.split(':').collect();
-    if !(2..=3).contains(&p.len()) {
-        bail!("--unbalance '{text}': expected NODE:MAGNITUDE_KGM:PHASE_DEG, e.g. 2:1e-4:0");
-    }
-    let node =
-        p[0].trim().parse().ok().with_context(|| {
-            format!("--unbalance '{text}': NODE '{}' is not a node number", p[0])
-        })?;
-    let num = |s: &str, what: &str| -> Result<f64> {
-        match s.trim().parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            _ => bail!("--unbalance '{text}': {what} '{s}' is not a finite number"),
-        }
-    };
-    let magnitude_kg_m = num(p[1], "MAGNITUDE_KGM")?;
-    if magnitude_kg_m < 0.0 {
-        bail!("--unbalance '{text}': MAGNITUDE_KGM must be ≥ 0 (kg·m)");
-    }
-    let phase_deg = match p.get(2) {
-        Some(s) => num(s, "PHASE_DEG")?,
-        None => 0.0,
-    };
-    Ok(Unbalance {
-        node,
-        magnitude_kg_m,
-        phase_deg,
-    })
 }
 
 /// Speed profile and duration from the arguments.
@@ -194,6 +170,9 @@ fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
         "auto" => "dopri".to_string(),
         other => other.to_string(),
     };
+    if a.lagged_force && !matches!(name.as_str(), "hht" | "hht-alpha") {
+        bail!("--lagged-force: needs --method hht (got '{name}')");
+    }
     match name.as_str() {
         "dopri" | "dopri5" | "rk45" => Ok(Method::Dopri(DopriOptions {
             rtol: a.rtol,
@@ -212,6 +191,7 @@ fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
                 atol: a.atol,
                 atol_v: 1e3 * a.atol,
                 fixed_step: fixed,
+                lagged_force: a.lagged_force,
                 ..Default::default()
             }))
         }
@@ -254,9 +234,6 @@ fn simulate(model: &Model, opts: &TransientOptions) -> Result<TransientRun> {
         if model.blades.is_empty() {
             run_fe(&sys, nl, opts, &mut tick)?
         } else {
-            if opts.gravity {
-                bail!("--gravity is not available for blade rows on a finite-element rotor yet");
-            }
             let bsys = BladedSystem::from_model(model, &sys, opts.speed.speed(0.0))?;
             nl.extend(build_model_blade_rubs(model, &bsys)?);
             run_bladed(bsys, Some(&sys), nl, opts, &mut tick)?
@@ -278,7 +255,7 @@ pub fn run(a: &TransientArgs) -> Result<()> {
     let unbalances = a
         .unbalances
         .iter()
-        .map(|u| parse_unbalance(u))
+        .map(|u| crate::parse::parse_unbalance(u))
         .collect::<Result<Vec<_>>>()?;
     let discard = match (a.discard_revs, speed) {
         (Some(d), _) if !(d.is_finite() && d >= 0.0) => {
@@ -294,6 +271,11 @@ pub fn run(a: &TransientArgs) -> Result<()> {
         method,
         samples_per_rev: a.samples_per_rev,
         unbalances,
+        harmonics: a
+            .forces
+            .iter()
+            .map(|f| crate::parse::parse_harmonic(f))
+            .collect::<Result<Vec<_>>>()?,
         gravity: a.gravity,
         nodes: a.nodes.clone(),
     };

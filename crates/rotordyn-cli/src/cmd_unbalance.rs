@@ -4,11 +4,12 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::unbalance::{self, FrfKind, Probe, Unbalance, UnbalanceOptions};
-use rotordyn::assembly::{Dof, RotorSystem};
+use rotordyn::assembly::RotorSystem;
 use rotordyn::output::forced;
 use rotordyn::units;
 
 use crate::io::{out_dir, progress, write};
+use crate::parse::{node, number, parse_node_dof, parse_unbalance};
 use crate::OutputArgs;
 
 fn load(path: &Path) -> Result<RotorSystem> {
@@ -121,39 +122,6 @@ impl Forced {
     }
 }
 
-fn number(text: &str, arg: &str, whole: &str, what: &str) -> Result<f64> {
-    match text.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        _ => bail!("{arg} '{whole}': {what} '{text}' is not a finite number"),
-    }
-}
-
-fn node(text: &str, arg: &str, whole: &str) -> Result<usize> {
-    text.trim().parse().ok().with_context(|| {
-        format!("{arg} '{whole}': NODE '{text}' is not a node number (0, 1, 2, …)")
-    })
-}
-
-/// Parses NODE:MAGNITUDE_KGM[:PHASE_DEG].
-fn parse_unbalance(text: &str) -> Result<Unbalance> {
-    let p: Vec<&str> = text.split(':').collect();
-    if !(2..=3).contains(&p.len()) {
-        bail!("--unbalance '{text}': expected NODE:MAGNITUDE_KGM:PHASE_DEG, e.g. 29:1e-4:0");
-    }
-    let magnitude_kg_m = number(p[1], "--unbalance", text, "MAGNITUDE_KGM")?;
-    if magnitude_kg_m < 0.0 {
-        bail!("--unbalance '{text}': MAGNITUDE_KGM must be ≥ 0 (kg·m)");
-    }
-    Ok(Unbalance {
-        node: node(p[0], "--unbalance", text)?,
-        magnitude_kg_m,
-        phase_deg: match p.get(2) {
-            Some(s) => number(s, "--unbalance", text, "PHASE_DEG")?,
-            None => 0.0,
-        },
-    })
-}
-
 /// Parses NODE[:ANGLE_DEG].
 fn parse_probe(text: &str) -> Result<Probe> {
     let p: Vec<&str> = text.split(':').collect();
@@ -167,18 +135,6 @@ fn parse_probe(text: &str) -> Result<Probe> {
             None => 0.0,
         },
     })
-}
-
-/// Parses NODE:DOF.
-fn parse_node_dof(text: &str, arg: &str) -> Result<(usize, Dof)> {
-    let Some((n, d)) = text.split_once(':') else {
-        bail!("{arg} '{text}': expected NODE:DOF with DOF one of x, y, z, rx, ry, rz, e.g. 2:x");
-    };
-    let d = d.trim().to_ascii_lowercase();
-    let Some(dof) = Dof::ALL.into_iter().find(|x| x.name() == d) else {
-        bail!("{arg} '{text}': DOF '{d}' is not one of x, y, z, rx, ry, rz");
-    };
-    Ok((node(n, arg, text)?, dof))
 }
 
 /// The API 684 options of `rotordyn unbalance`.

@@ -8,6 +8,7 @@ mod cmd_transient;
 mod cmd_unbalance;
 mod commands;
 mod io;
+mod parse;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

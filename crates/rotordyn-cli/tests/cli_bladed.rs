@@ -1,23 +1,12 @@
 //! End-to-end tests of `rotordyn modal` and `rotordyn campbell` on the bladed example (brsb):
-//! JSON mode kinds and nodal diameters, the coupling rule on the example, output files.
-
-use serde_json::Value;
+//! JSON mode kinds and nodal diameters, the coupling rule on the example, output files; and
+//! transient runs of blade rows on a finite-element rotor (gravity, unbalance).
 
 mod common;
-use common::{repo, run};
+use common::{friswell_damped_text, json, repo, run};
 
 fn brsb() -> String {
     repo().join("examples/brsb.toml").display().to_string()
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = run(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
 }
 
 #[test]
@@ -271,4 +260,216 @@ fn bad_speed_on_a_bladed_model_is_a_clear_error() {
     let out = run(&["modal", &brsb(), "--speed", "fast"]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("error"));
+}
+
+#[test]
+fn transient_with_gravity_on_blades_of_an_fe_rotor_hangs_at_the_static_sag() {
+    // Friswell's rotor with six rectangular blades on disk 2 at 500 rpm under gravity: the
+    // run starts from the static sag, so the disk's mean y over the steady window equals the
+    // static deflection of the plain rotor with the blades' mass 6·ρ·L·b·h = 1.4058 kg on the
+    // disk node. What remains is the 1× response to the blades' gravity bending (~1e-9 m
+    // here) averaged over whole revolutions: bound 1e-6 relative.
+    let dir = temp("bladed-gravity");
+    std::fs::create_dir_all(&dir).unwrap();
+    let friswell = std::fs::read_to_string(repo().join("examples/friswell_5_9_1.toml")).unwrap();
+    let bladed = dir.join("bladed.toml");
+    std::fs::write(
+        &bladed,
+        friswell.clone()
+            + "\n[[blades]]\nnode = 4\ncount = 6\nlength = 0.1\nroot_radius = 0.175\n\
+               width_root = 0.01\nthickness_root = 0.03\nE = 211e9\nG = 81.2e9\nrho = 7810\n\
+               elements = 4\n",
+    )
+    .unwrap();
+    let plain = dir.join("plain.toml");
+    std::fs::write(
+        &plain,
+        friswell + "\n[[point_mass]]\nnode = 4\nmass = 1.4058\n",
+    )
+    .unwrap();
+    let (b, p) = (bladed.display().to_string(), plain.display().to_string());
+    let run = json(&[
+        "transient",
+        &b,
+        "--gravity",
+        "--speed",
+        "500",
+        "--revs",
+        "6",
+        "--nodes",
+        "4",
+        "--json",
+    ]);
+    let mean = run["channels"][0]["y"]["mean_m"].as_f64().unwrap();
+    let st = json(&["static", &p, "--json"]);
+    let sag = st["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|n| n["node"] == 4)
+        .unwrap()["y_m"]
+        .as_f64()
+        .unwrap();
+    assert!(sag < -1e-4, "static sag {sag}");
+    assert!(
+        ((mean - sag) / sag).abs() < 1e-6,
+        "transient mean {mean} vs static {sag}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Damped Friswell rotors in `dir`: with six very stiff blades (E × 1e4) on disk 2 and a
+/// drive at node 0, and plain with the blades' mass m = 6ρAL, polar inertia 6S2 and diametral
+/// inertia 3S2 on disk 2 (S2 = ρA((r0 + L)³ − r0³)/3).
+fn rigid_blade_pair(dir: &std::path::Path) -> (String, String) {
+    let damped = friswell_damped_text(2e4);
+    let (rho, a, r0, len, n) = (7810.0f64, 0.01 * 0.03, 0.175f64, 0.1f64, 6.0);
+    let mass = n * rho * a * len;
+    let s2 = n * rho * a * ((r0 + len).powi(3) - r0.powi(3)) / 3.0;
+    let bladed = dir.join("bladed.toml");
+    std::fs::write(
+        &bladed,
+        damped.clone()
+            + "\n[[blades]]\nnode = 4\ncount = 6\nlength = 0.1\nroot_radius = 0.175\n\
+               width_root = 0.01\nthickness_root = 0.03\nE = 211e13\nG = 81.2e13\n\
+               rho = 7810\nelements = 4\n\n[[drive]]\nnode = 0\nstiffness = 1e5\n\
+               damping = 100\n",
+    )
+    .unwrap();
+    let plain = dir.join("plain.toml");
+    std::fs::write(
+        &plain,
+        damped
+            + &format!(
+                "\n[[disk]]\nnode = 4\nmass = {mass:e}\nIp = {s2:e}\nId = {:e}\n",
+                s2 / 2.0
+            ),
+    )
+    .unwrap();
+    (bladed.display().to_string(), plain.display().to_string())
+}
+
+#[test]
+fn unbalance_on_a_bladed_fe_rotor_gives_the_rigid_disk_unbalance_response() {
+    // Damped Friswell rotor with six very stiff blades (E × 1e4) on disk 2 and a torsional
+    // drive at node 0, unbalance 1e-4 kg·m at node 2, 1000 rpm, 60 revolutions from rest:
+    // the steady 1× response equals `rotordyn unbalance` on the plain rotor whose disk 2
+    // carries the blades' mass m = 6ρAL, polar inertia 6S2 and diametral inertia 3S2
+    // (S2 = ρA((r0 + L)³ − r0³)/3). The blades' flexibility changes this by O(Ω²/ω_blade²)
+    // ≈ 1e-9 and the drive's twist by less; what is left is the integration error (SDIRK at
+    // rtol 1e-9, atol 1e-13: measured 1.9e-10 in amplitude, 5e-8° in phase; at atol 1e-12
+    // it is 3e-8 and 4e-5°, so it is that error): bounds 2e-9 and 5e-7°.
+    let dir = temp("bladed-unbalance");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (b, p) = rigid_blade_pair(&dir);
+    let t = json(&[
+        "transient",
+        &b,
+        "--speed",
+        "1000rpm",
+        "--revs",
+        "60",
+        "--unbalance",
+        "2:1e-4:30",
+        "--nodes",
+        "2,4",
+        "--method",
+        "sdirk",
+        "--rtol",
+        "1e-9",
+        "--atol",
+        "1e-13",
+        "--json",
+    ]);
+    let u = json(&[
+        "unbalance",
+        &p,
+        "--speeds",
+        "1000:1000:1",
+        "--unbalance",
+        "2:1e-4:30",
+        "--probe",
+        "2",
+        "--probe",
+        "4",
+        "--json",
+    ]);
+    for (c, pr) in t["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(u["probes"].as_array().unwrap())
+    {
+        let lin = pr["amplitude_m_0pk"][0].as_f64().unwrap();
+        let phase = pr["phase_deg"][0].as_f64().unwrap();
+        let a = &c["x"];
+        let amp = a["synchronous_m_0pk"].as_f64().unwrap();
+        let ph = a["synchronous_phase_deg"].as_f64().unwrap();
+        assert!(
+            (amp / lin - 1.0).abs() < 2e-9,
+            "{}: {amp} vs {lin}",
+            c["label"]
+        );
+        assert!(
+            (ph - phase).abs() < 5e-7,
+            "{}: {ph}° vs {phase}°",
+            c["label"]
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn harmonic_force_on_a_bladed_fe_rotor_gives_the_rigid_disk_receptance() {
+    // The rotor of the unbalance test above (stiff blades, drive at node 0) at 1000 rpm with
+    // 100 N at 20 Hz along y on node 2: after 30 revolutions (1.8 s: the start-up transient
+    // has decayed below 1e-10) the 20 Hz line of node 4 over the last 10 revolutions (12
+    // periods, bin-centred) equals 100 N times `rotordyn frf` of the plain rotor with the
+    // blades' mass and inertias on disk 2, in y and (gyroscopic coupling) in x. Measured
+    // 6.5e-10 and 1.4e-9 (SDIRK rtol 1e-9, atol 1e-12); bound 1e-8.
+    let dir = temp("bladed-force");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (b, p) = rigid_blade_pair(&dir);
+    let t = json(&[
+        "transient",
+        &b,
+        "--speed",
+        "1000rpm",
+        "--revs",
+        "40",
+        "--discard-revs",
+        "30",
+        "--force",
+        "2:y:100:20hz",
+        "--nodes",
+        "4",
+        "--method",
+        "sdirk",
+        "--rtol",
+        "1e-9",
+        "--atol",
+        "1e-12",
+        "--json",
+    ]);
+    for out in ["x", "y"] {
+        let h = json(&[
+            "frf",
+            &p,
+            "--speed",
+            "1000rpm",
+            "--input",
+            "2:y",
+            "--output",
+            &format!("4:{out}"),
+            "--frequencies",
+            "20hz:20hz:1",
+            "--json",
+        ]);
+        let want = 100.0 * h["amplitude"][0].as_f64().unwrap();
+        let line = &t["channels"][0][out]["dominant"][0];
+        let got = line["amplitude_m_0pk"].as_f64().unwrap();
+        assert!((line["frequency_hz"].as_f64().unwrap() / 20.0 - 1.0).abs() < 1e-6);
+        assert!((got / want - 1.0).abs() < 1e-8, "{out}: {got} vs {want} m");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

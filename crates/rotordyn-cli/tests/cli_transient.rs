@@ -226,6 +226,9 @@ fn steady_response_equals_the_linear_unbalance_response() {
 fn run_up_writes_a_waterfall_and_a_table() {
     let dir = temp_dir("runup");
     let m = damped_model(&dir);
+    // Torsion is on, so the run-up needs the motor coupling to the shaft.
+    let drive = "\n[[drive]]\nnode = 0\nstiffness = 1e5\ndamping = 200.0\n";
+    std::fs::write(&m, std::fs::read_to_string(&m).unwrap() + drive).unwrap();
     let out = dir.join("out");
     let o = out.display().to_string();
     let text = ok(&[
@@ -247,6 +250,17 @@ fn run_up_writes_a_waterfall_and_a_table() {
     let w = std::fs::read_to_string(out.join("waterfall_node_2.svg")).expect("waterfall");
     assert!(w.starts_with("<svg") && w.contains(">1×</text>") && w.contains(">2×</text>"));
     assert!(w.contains("0-peak") && w.matches("<polyline").count() > 30);
+    // The tracked 1× response: peaks in the table, a Bode plot and one CSV row per window.
+    assert!(text.contains("Tracked 1× response") && text.contains("1× pk-pk m"));
+    let b = std::fs::read_to_string(out.join("tracked_bode_node_2.svg")).expect("bode");
+    assert!(b.starts_with("<svg") && b.contains("phase lag") && b.contains("0-peak"));
+    let csv = std::fs::read_to_string(out.join("order_track_node_2.csv")).expect("track");
+    assert!(csv.starts_with("speed_rpm,speed_rad_s,x_1x_m_0pk"));
+    assert!(
+        csv.lines().count() > 20,
+        "{} windows",
+        csv.lines().count() - 1
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -275,6 +289,10 @@ fn bad_arguments_fail_cleanly() {
             "--revs needs a constant --speed",
         ),
         (with(&["--run-up", "4000", "--duration", "1"]), "FROM:TO"),
+        (
+            with(&["--run-up", "500:4000", "--duration", "0.1"]),
+            "add a [[drive]]",
+        ),
         (
             with(&["--speed", "4000", "--revs", "10", "--method", "euler"]),
             "expected auto, dopri, hht or sdirk",

@@ -6,12 +6,17 @@
 //! run's error: the largest distance over the run between its node-12 (x, y) and that of a
 //! reference, adaptive HHT-α (α = 0) at `--ref-rtol` (checked against 10× tighter), and, for
 //! the fixed-step run, the part of it due to the Newton stopping test (against the same
-//! fixed steps with `newton_tol` = 1e-10).
+//! fixed steps with `newton_tol` = 1e-10). The same fixed steps with lagged forces
+//! (ROSS's scheme: rub force at the previous step's state, one linear solve per step) are
+//! the case `newmark_lagged_10000`, with their error against the reference and their
+//! difference from the full-Newton fixed-step run.
 //!
 //! `cargo run --release -p rotordyn --example bench_transient -- [--repeat N] [--rtol 1e-6]
 //! [--ref-rtol 1e-9] [--dopri] (DOPRI5 is slow on this stiff FE model: minutes)
 //! [--series FILE] [--fixed-only]` (`--fixed-only`: only the fixed-step run, no reference,
-//! e.g. to count its instructions with callgrind)
+//! e.g. to count its instructions with callgrind; with `--lagged`, the lagged-force run)
+//! [--no-split] (factor the Newton matrix as one band in the public DOF ordering instead
+//! of over the uncoupled lateral, torsion and axial groups)
 
 use rotordyn::analysis::unbalance::Unbalance;
 use rotordyn::assembly::{Dof, RotorSystem};
@@ -39,7 +44,11 @@ fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
 
 fn system(sys: &RotorSystem) -> FeTransient {
     let (opts, nl) = parts(sys);
-    FeTransient::new(sys, &opts, nl).expect("transient system")
+    let mut s = FeTransient::new(sys, &opts, nl).expect("transient system");
+    if std::env::args().any(|a| a == "--no-split") {
+        s.set_dof_split(false).expect("unsplit factors");
+    }
+    s
 }
 
 /// Craig–Bampton reduced system: node 12 x, y, unbalance and bearing DOFs kept, `modes` modes.
@@ -146,6 +155,10 @@ fn main() {
     };
     let n = system(&sys).dim();
     let bandwidths = system(&sys).bandwidths();
+    let (groups, factor_bw) = {
+        let s = system(&sys);
+        (s.dof_groups(), s.factor_bandwidths())
+    };
     let t1 = DT * STEPS as f64;
     // Output on the step grid, node 12 x and y only.
     let out = OutputSpec::uniform(0.0, t1, STEPS).with_dofs(probe);
@@ -159,11 +172,20 @@ fn main() {
     };
     // Reference: adaptive trapezoidal rule (α = 0) at ref_rtol, and 10× tighter to check it.
     let ref_rtol: f64 = arg(&args, "--ref-rtol", 1e-9);
+    let lagged = HhtOptions {
+        lagged_force: true,
+        ..fixed
+    };
     if args.iter().any(|a| a == "--fixed-only") {
+        let (name, o) = if args.iter().any(|a| a == "--lagged") {
+            ("newmark_lagged_10000", &lagged)
+        } else {
+            ("newmark_fixed_10000", &fixed)
+        };
         let (t, r) = best(&|| system(&sys), repeat, |s| {
-            hht(s, 0.0, &zero, &zero, &out, &fixed).expect("hht fixed")
+            hht(s, 0.0, &zero, &zero, &out, o).expect("hht fixed")
         });
-        let c = summary("newmark_fixed_10000", t, &r);
+        let c = summary(name, t, &r);
         println!("{}", serde_json::to_string_pretty(&c).unwrap());
         return;
     }
@@ -200,6 +222,13 @@ fn main() {
     let rt = hht(&mut system(&sys), 0.0, &zero, &zero, &out, &tight).expect("hht tight");
     c["newton_error_m"] = distance(&r, &rt).into();
     c["newton_tight_iterations"] = rt.stats.newton_iterations.into();
+    cases.push(c);
+    let (tl, rl) = best(&|| system(&sys), repeat, |s| {
+        hht(s, 0.0, &zero, &zero, &out, &lagged).expect("hht lagged")
+    });
+    let mut c = summary("newmark_lagged_10000", tl, &rl);
+    error(&mut c, &rl);
+    c["vs_full_newton_m"] = distance(&rl, &r).into();
     cases.push(c);
     if let Some(path) = args
         .iter()
@@ -260,6 +289,7 @@ fn main() {
     let js = serde_json::json!({
         "model": "rotor_example_with_damping", "dofs": n, "steps": STEPS, "dt_s": DT,
         "threads": rayon_threads(), "bandwidths": [bandwidths.0, bandwidths.1],
+        "dof_groups": groups, "factor_bandwidths": [factor_bw.0, factor_bw.1],
         "reference": {"method": "hht-alpha, alpha 0, adaptive", "rtol": ref_rtol,
             "steps": rref.stats.steps, "time_s": t_ref,
             "error_vs_rtol_over_10_m": ref_error},

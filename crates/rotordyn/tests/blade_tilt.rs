@@ -13,35 +13,15 @@ use rotordyn::linalg::eig::block_quadratic_eigen;
 use rotordyn::model::examples;
 use rotordyn::model::Model;
 
+mod models;
+use models::friswell_bladed;
+
 /// Positive damped frequencies (Im λ > 1 rad/s) of M q̈ + C q̇ + K q = 0, ascending.
 fn frequencies(m: &Mat<f64>, c: &Mat<f64>, k: &Mat<f64>) -> Vec<f64> {
     let e = block_quadratic_eigen(m, c, k).unwrap();
     let mut f: Vec<f64> = e.values.iter().map(|l| l.im).filter(|&w| w > 1.0).collect();
     f.sort_by(f64::total_cmp);
     f
-}
-
-/// Friswell's rotor with `n` staggered blades (β = 30°) of Young's modulus `e` on disk 2.
-fn friswell_bladed(n: usize, e: f64) -> Model {
-    let text = examples::FRISWELL_TOML.to_string()
-        + &format!(
-            r#"
-[[blades]]
-node = 4
-count = {n}
-length = 0.1
-root_radius = 0.175
-width_root = 0.03
-thickness_root = 0.01
-stagger = 30.0
-E = {e:e}
-G = {g:e}
-rho = 7810.0
-elements = 3
-"#,
-            g = e / 2.6
-        );
-    Model::from_toml_str(&text, "bladed.toml").unwrap()
 }
 
 /// Worst relative gap between the lowest `count` frequencies of the plain rotor with a rigid

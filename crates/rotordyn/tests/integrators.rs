@@ -232,6 +232,7 @@ fn small_rotor(bearing_c: f64) -> Model {
             Bearing::isotropic(0, 1e8, bearing_c, "b0"),
             Bearing::isotropic(2, 1e8, bearing_c, "b2"),
         ],
+        drives: vec![],
         dofs: DofSelection {
             lateral: true,
             torsion: false,

@@ -315,6 +315,7 @@ fn rub_problem() -> (
             Bearing::isotropic(0, 1e8, 2e3, "b0"),
             Bearing::isotropic(2, 1e8, 2e3, "b2"),
         ],
+        drives: vec![],
         dofs: DofSelection {
             lateral: true,
             torsion: false,

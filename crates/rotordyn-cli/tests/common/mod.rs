@@ -24,3 +24,30 @@ pub fn run(args: &[&str]) -> Output {
         .output()
         .expect("cannot start rotordyn")
 }
+
+/// Runs the binary with `args`, asserts success and parses its JSON output.
+pub fn json(args: &[&str]) -> serde_json::Value {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+/// The Friswell example's text with `c` N·s/m of damping on both bearings.
+pub fn friswell_damped_text(c: f64) -> String {
+    std::fs::read_to_string(repo().join("examples/friswell_5_9_1.toml"))
+        .unwrap()
+        .lines()
+        .map(|l| {
+            if l.trim_start().starts_with("kxx") {
+                format!("{l}\ncxx = {c:e}")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}

@@ -1,6 +1,7 @@
 //! Signal processing of uniformly sampled time histories: windowed amplitude spectra
 //! (0-peak), dominant frequencies, steady-state amplitudes, harmonic (order) fits,
-//! once-per-revolution (Poincaré) sampling and short-time spectra over a run-up (waterfall).
+//! once-per-revolution (Poincaré) sampling, short-time spectra over a run-up (waterfall) and
+//! order tracking (the k× component per window of revolutions).
 //!
 //! Amplitude convention: a tone `A cos(2π f t + φ)` shows as `A` (zero-to-peak) at `f`. The
 //! window's coherent gain is divided out; the peak of an off-bin tone is low by the window's
@@ -8,10 +9,12 @@
 //! [`peaks`], which interpolates between bins with the window's exact main-lobe shape.
 
 mod harmonic;
+mod order_track;
 mod poincare;
 mod waterfall;
 
 pub use harmonic::{amplitude, harmonic_fit, steady_start, Amplitude, Harmonic};
+pub use order_track::{order_track, OrderTrack};
 pub use poincare::{interpolate, once_per_rev, poincare_period, PoincareSamples};
 pub use waterfall::{waterfall, Waterfall};
 

@@ -5,25 +5,28 @@
 //! once-per-revolution samples, spectra and, for run-ups, a waterfall.
 
 mod post;
+mod start;
 
 pub use post::{
-    summarize, AxisSummary, ChannelSignals, ChannelSummary, Dominant, PostOptions, TransientPost,
-    TransientSummary,
+    summarize, AxisSummary, ChannelSignals, ChannelSummary, Dominant, PostOptions, Tracked1x,
+    TrackedPeak, TransientPost, TransientSummary,
 };
+pub use start::{gravity_load, gravity_sag};
 
 use std::time::Instant;
 
 use serde::Serialize;
 
 use crate::analysis::unbalance::Unbalance;
-use crate::assembly::bladed::BladedSystem;
+use crate::assembly::bladed::{BladedSystem, Eccentricity};
+use crate::assembly::bladed_build::LUMPED_PHI;
 use crate::assembly::{Dof, RotorSystem};
 use crate::elements::nonlinear::NonlinearElement;
 use crate::error::{Error, Result};
 use crate::integrate::bladed::{BladedTransient, LUMPED_PAIRS};
 use crate::integrate::{
-    dopri5, hht, sdirk, DopriOptions, FeOptions, FeTransient, HhtOptions, OutputSpec, SdirkOptions,
-    SecondOrderSystem, SpeedProfile, Stats, TransientResult,
+    dopri5, hht, sdirk, DopriOptions, FeOptions, FeTransient, HarmonicForce, HhtOptions,
+    OutputSpec, SdirkOptions, SecondOrderSystem, SpeedProfile, Stats, TransientResult,
 };
 
 /// Integrator of a transient run.
@@ -61,6 +64,8 @@ pub struct TransientOptions {
     pub samples_per_rev: usize,
     /// Unbalances (finite-element rotors; a lumped model carries its disk eccentricity).
     pub unbalances: Vec<Unbalance>,
+    /// Harmonic forces on nodes (finite-element rotors, with or without blade rows).
+    pub harmonics: Vec<HarmonicForce>,
     /// Gravity along −y (the run starts from the static equilibrium).
     pub gravity: bool,
     /// Nodes whose x, y motion is recorded (empty: the unbalance nodes, else every node).
@@ -75,6 +80,7 @@ impl Default for TransientOptions {
             method: Method::Dopri(DopriOptions::default()),
             samples_per_rev: 64,
             unbalances: vec![],
+            harmonics: vec![],
             gravity: false,
             nodes: vec![],
         }
@@ -168,7 +174,7 @@ pub fn run_fe(
         gravity: opts
             .gravity
             .then_some([0.0, -crate::analysis::static_load::STANDARD_GRAVITY]),
-        harmonics: vec![],
+        harmonics: opts.harmonics.clone(),
     };
     let mut fe = FeTransient::new(sys, &fo, nl)?;
     let mut nodes = opts.nodes.clone();
@@ -221,12 +227,20 @@ pub fn run_bladed(
     opts: &TransientOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<TransientRun> {
-    if !opts.unbalances.is_empty() {
-        return Err(Error::Argument(
-            "transient: unbalances of a bladed model come from its disk eccentricity; \
-             --unbalance applies to finite-element rotors only"
-                .into(),
-        ));
+    let mut bsys = bsys;
+    match fe {
+        None if !opts.unbalances.is_empty() => {
+            return Err(Error::Argument(
+                "transient: unbalances of the lumped model come from its disk eccentricity `e`; \
+                 --unbalance applies to finite-element rotors"
+                    .into(),
+            ))
+        }
+        None => {}
+        Some(sys) => add_unbalances(&mut bsys, sys, &opts.unbalances)?,
+    }
+    if let Some(sys) = fe {
+        crate::integrate::fe_system::check_run_up(sys, &opts.speed)?;
     }
     let times = output_times(&opts.speed, opts.duration, opts.samples_per_rev)?;
     let labels: Vec<String> = nl.iter().map(|e| e.label().to_string()).collect();
@@ -282,12 +296,100 @@ pub fn run_bladed(
             }
         }
     }
+    let mut q0 = vec![0.0; bsys.n()];
+    match (fe, opts.gravity) {
+        (Some(sys), true) => {
+            bsys.add_gravity(sys, crate::analysis::static_load::STANDARD_GRAVITY)?;
+            let (w, al) = (opts.speed.speed(0.0), opts.speed.accel(0.0));
+            // From the static sag when the rotor is supported linearly, else from rest.
+            if let Some(q) = gravity_sag(&bsys, sys, w, al) {
+                q0 = q;
+            }
+        }
+        (None, true) => {
+            return Err(Error::Argument(
+                "transient: the lumped model's gravity is its own `gravity` field in [lumped]; \
+                 --gravity applies to finite-element rotors"
+                    .into(),
+            ))
+        }
+        _ => {}
+    }
+    let forces = bladed_harmonics(fe, &opts.harmonics)?;
     let mut bt = BladedTransient::new(bsys, opts.speed, nl)?;
-    let n = bt.dim();
-    let z = vec![0.0; n];
+    bt.add_harmonic_forces(&forces)?;
+    let v0 = vec![0.0; bt.dim()];
     finish(
-        &mut bt, &z, &z, times, record, channels, labels, opts, progress,
+        &mut bt, &q0, &v0, times, record, channels, labels, opts, progress,
     )
+}
+
+/// Harmonic forces on the rotor coordinates of a bladed system: shaft nodes of `fe`, or
+/// lumped stations 1–3 (x, y; rz at station 2, the disk) when `fe` is None.
+fn bladed_harmonics(
+    fe: Option<&RotorSystem>,
+    forces: &[HarmonicForce],
+) -> Result<Vec<(usize, f64, f64, f64)>> {
+    forces
+        .iter()
+        .map(|h| {
+            let index = match fe {
+                Some(sys) => sys.dofs.get(h.node, h.dof),
+                None => match (h.node, h.dof) {
+                    (1..=3, Dof::X) => Some(LUMPED_PAIRS[h.node - 1].0),
+                    (1..=3, Dof::Y) => Some(LUMPED_PAIRS[h.node - 1].1),
+                    (2, Dof::Rz) => Some(LUMPED_PHI),
+                    _ => None,
+                },
+            };
+            let i = index.ok_or_else(|| {
+                Error::Argument(format!(
+                    "transient: harmonic force on node {} {}: {}",
+                    h.node,
+                    h.dof.name(),
+                    match fe {
+                        Some(_) => "the node has no such DOF (switched off or not a node)",
+                        None => "the lumped model takes x, y at stations 1, 2, 3 and rz at 2",
+                    }
+                ))
+            })?;
+            Ok((i, h.amplitude, h.frequency_rad_s, h.phase_deg.to_radians()))
+        })
+        .collect()
+}
+
+/// Unbalances on a bladed finite-element rotor as eccentric masses on their nodes (x, y and
+/// torsion rz: the rotating mass couples to the twist as the paper's disk eccentricity does).
+fn add_unbalances(bsys: &mut BladedSystem, sys: &RotorSystem, unb: &[Unbalance]) -> Result<()> {
+    for u in unb {
+        let get = |d: Dof| {
+            sys.dofs.get(u.node, d).ok_or_else(|| {
+                Error::Argument(format!(
+                    "transient: unbalance at node {}: the node has no {} DOF (a bladed rotor's \
+                     unbalance needs its x, y and torsion rz; shaft nodes 0..{})",
+                    u.node,
+                    d.name(),
+                    sys.dofs.n_shaft_nodes().saturating_sub(1)
+                ))
+            })
+        };
+        if !(u.magnitude_kg_m.is_finite() && u.phase_deg.is_finite()) {
+            return Err(Error::Argument(format!(
+                "transient: unbalance at node {}: magnitude {} kg·m and phase {}° must be finite",
+                u.node, u.magnitude_kg_m, u.phase_deg
+            )));
+        }
+        bsys.eccentricities.push(Eccentricity {
+            x: get(Dof::X)?,
+            y: get(Dof::Y)?,
+            phi: get(Dof::Rz)?,
+            me: u.magnitude_kg_m,
+            // m·e² is unknown from m·e alone and negligible beside the disk's inertia.
+            me2: 0.0,
+            phase: u.phase_deg.to_radians(),
+        });
+    }
+    Ok(())
 }
 
 #[allow(clippy::too_many_arguments)]

@@ -140,7 +140,8 @@ impl BladedSystem {
     }
 
     /// Blade rows of `model` on the disk nodes of its finite-element rotor `sys`, with the
-    /// rotor matrices (bearings included) evaluated at `speed` (rad/s). No gravity. The
+    /// rotor matrices (bearings included) evaluated at `speed` (rad/s). No gravity (see
+    /// [`Self::add_gravity`]). The
     /// blades couple to the node's x, y, torsion rz, tilts rx, ry and (when on) axial z.
     pub fn from_model(model: &Model, sys: &RotorSystem, speed: f64) -> Result<BladedSystem> {
         if model.blades.is_empty() {
@@ -200,5 +201,34 @@ impl BladedSystem {
             eccentricities: vec![],
             gravity: 0.0,
         })
+    }
+
+    /// Adds gravity `g` (m/s², along −y) to a system built by [`Self::from_model`] on `sys`:
+    /// the weight of the rotor's masses and of every blade (hub load, torque, blade bending).
+    pub fn add_gravity(&mut self, sys: &RotorSystem, g: f64) -> Result<()> {
+        if !g.is_finite() {
+            return Err(Error::Argument(format!(
+                "gravity = {g}: must be a finite acceleration in m/s²"
+            )));
+        }
+        let nr = sys.n();
+        if self.n_rotor() != nr {
+            return Err(Error::Argument(format!(
+                "gravity: the bladed system has {} rotor coordinates but the rotor has {nr};                  build it with BladedSystem::from_model on the same rotor",
+                self.n_rotor()
+            )));
+        }
+        // Weight of the rotor = M0 a with a = −g on every y DOF (shaft, disks, supports);
+        // bearing added mass is fluid inertia, not weight (as in the static analysis).
+        let dofs = &sys.dofs;
+        let ys: Vec<usize> = (0..dofs.n_nodes())
+            .filter_map(|node| dofs.get(node, Dof::Y))
+            .collect();
+        for (i, f) in self.rotor_force.iter_mut().enumerate() {
+            *f -= g * ys.iter().map(|&j| sys.m0[(i, j)]).sum::<f64>();
+        }
+        // The blades' weight enters through the gravity field of the periodic terms.
+        self.gravity += g;
+        Ok(())
     }
 }

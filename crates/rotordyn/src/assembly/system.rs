@@ -5,9 +5,10 @@ use faer::Mat;
 use super::dofs::{Dof, DofMap};
 use crate::elements::bearing::{stamp, BearingCoefficients};
 use crate::elements::disk::{disk_matrices, point_mass_matrix};
+use crate::elements::drive::drive_matrices;
 use crate::elements::shaft::shaft_matrices;
 use crate::error::{Error, Result};
-use crate::model::{Bearing, Model};
+use crate::model::{Bearing, Drive, Model};
 
 /// Global matrices at one speed.
 #[derive(Debug, Clone)]
@@ -37,13 +38,14 @@ pub struct RotorSystem {
     pub dofs: DofMap,
     /// Speed-independent mass (shaft, disks, point masses).
     pub m0: Mat<f64>,
-    /// Speed-independent stiffness (shaft).
+    /// Speed-independent stiffness (shaft, drives).
     pub k0: Mat<f64>,
-    /// Speed-independent damping (proportional damping of shaft elements).
+    /// Speed-independent damping (proportional damping of shaft elements, drives).
     pub c0: Mat<f64>,
     /// Gyroscopic matrix.
     pub g: Mat<f64>,
     bearings: Vec<BearingStamp>,
+    drives: Vec<Drive>,
 }
 
 fn lateral_pair(dofs: &DofMap, node: usize) -> Option<[usize; 2]> {
@@ -96,6 +98,24 @@ impl RotorSystem {
         for p in &model.point_masses {
             add_node(p.node, &point_mass_matrix(p), None);
         }
+        for d in &model.drives {
+            let idx = dofs.node(d.node);
+            if idx[Dof::Rz as usize].is_none() {
+                return Err(Error::Argument(format!(
+                    "drive '{}' at node {} needs the torsion DOF rz, which the model switched off",
+                    d.tag, d.node
+                )));
+            }
+            let (kd, cd) = drive_matrices(d);
+            for a in 0..6 {
+                let Some(i) = idx[a] else { continue };
+                for b in 0..6 {
+                    let Some(j) = idx[b] else { continue };
+                    k0[(i, j)] += kd[a][b];
+                    c0[(i, j)] += cd[a][b];
+                }
+            }
+        }
         let mut bearings = Vec::new();
         for b in &model.bearings {
             let node = lateral_pair(&dofs, b.node).ok_or_else(|| {
@@ -126,6 +146,7 @@ impl RotorSystem {
             c0,
             g,
             bearings,
+            drives: model.drives.clone(),
         })
     }
 
@@ -237,5 +258,25 @@ impl RotorSystem {
     /// The bearing models, in model order.
     pub fn bearing_models(&self) -> impl Iterator<Item = &Bearing> {
         self.bearings.iter().map(|s| &s.bearing)
+    }
+
+    /// The torsional drives (included in K and C), in model order.
+    pub fn drives(&self) -> &[Drive] {
+        &self.drives
+    }
+
+    /// Global indices of every torsion (rz) DOF, in DOF order.
+    pub fn torsion_dofs(&self) -> Vec<usize> {
+        (0..self.n())
+            .filter(|&i| matches!(self.dofs.describe(i), Some((_, Dof::Rz))))
+            .collect()
+    }
+
+    /// J = e_rzᵀ M e_rz: the polar inertia of the rigid spin (shaft and disks), kg·m².
+    pub fn spin_inertia(&self) -> f64 {
+        let rz = self.torsion_dofs();
+        rz.iter()
+            .map(|&i| rz.iter().map(|&j| self.m0[(i, j)]).sum::<f64>())
+            .sum()
     }
 }

@@ -66,12 +66,18 @@ impl BladeRub {
         input.angle + self.tip.hub_angle + input.q[2]
     }
 
-    /// Penetration and its first two θ-derivatives at blade angle θ.
-    fn penetration(&self, q: &[f64], th: f64) -> (f64, f64, f64) {
+    /// Penetration and its first two θ-derivatives at blade angle θ, given (sin θ, cos θ).
+    fn penetration(&self, q: &[f64], (s, c): (f64, f64)) -> (f64, f64, f64) {
         let p = &self.params;
-        let (s, c) = th.sin_cos();
         let (dx, dy) = (q[0] - p.offset[0], q[1] - p.offset[1]);
-        let (s2, c2) = (2.0 * (th - p.ovality_angle)).sin_cos();
+        // sin, cos of 2(θ − θ_a) by angle addition (no trigonometric call for a round casing).
+        let (s2, c2) = if p.ovality != 0.0 {
+            let (sa, ca) = (2.0 * p.ovality_angle).sin_cos();
+            let (st, ct) = (2.0 * s * c, c * c - s * s);
+            (st * ca - ct * sa, ct * ca + st * sa)
+        } else {
+            (0.0, 0.0)
+        };
         (
             -p.clearance + dx * c + dy * s + p.ovality * c2,
             -dx * s + dy * c - 2.0 * p.ovality * s2,
@@ -95,9 +101,8 @@ impl NonlinearElement for BladeRub {
         out.dfdv.fill(0.0);
         let p = &self.params;
         let (q, v) = (input.q, input.v);
-        let th = self.angle(input);
-        let (s, c) = th.sin_cos();
-        let (pen, pen_t, pen_tt) = self.penetration(q, th);
+        let (s, c) = self.angle(input).sin_cos();
+        let (pen, pen_t, pen_tt) = self.penetration(q, (s, c));
         if !(pen > 0.0) {
             return;
         }
@@ -152,7 +157,7 @@ impl NonlinearElement for BladeRub {
     }
 
     fn potential(&self, input: &NlInput) -> f64 {
-        let (pen, _, _) = self.penetration(input.q, self.angle(input));
+        let (pen, _, _) = self.penetration(input.q, self.angle(input).sin_cos());
         self.params.contact.energy(pen)
     }
 }

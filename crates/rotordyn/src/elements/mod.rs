@@ -9,6 +9,7 @@ pub mod blade;
 pub mod blade_rub;
 pub mod contact;
 pub mod disk;
+pub mod drive;
 pub mod nonlinear;
 pub mod quadrature;
 pub mod rub;

@@ -11,7 +11,8 @@
 //! M(t) skip the zero blade–blade blocks. A system without that pattern (checked at
 //! construction) falls back to dense LU. At constant speed the entries that vary with the
 //! rotor angle are evaluated from their Fourier coefficients ([`harmonic`]) instead of
-//! re-assembling the matrices.
+//! re-assembling the matrices, and the residuals of the Newton iterations come from the
+//! block structure with the rotor–blade couplings in low-rank form ([`operator`]).
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
@@ -20,15 +21,21 @@ use faer::{Mat, Par};
 
 use super::{SecondOrderSystem, SpeedProfile};
 use crate::assembly::bladed::{BladedSystem, PeriodicMatrices};
-use crate::elements::nonlinear::{NlInput, NlOutput, NonlinearElement};
+use crate::elements::nonlinear::NonlinearElement;
 use crate::error::{Error, Result};
 
 mod harmonic;
 mod jacobi;
+mod nl;
+mod operator;
 mod schur;
+mod torsion;
 use harmonic::Harmonic;
 pub use jacobi::{jacobi_integral, rotor_fixed_matrices};
+use nl::{each_element, NlBufs};
+use operator::ArrowProduct;
 use schur::{ArrowLu, Layout};
+use torsion::check_torsion_restrained;
 
 /// The lateral (x, y) coordinate pairs of the lumped rotor D = {x1, y1, x2, y2, φ, x3, y3}.
 pub const LUMPED_PAIRS: [(usize, usize); 3] = [(0, 1), (2, 3), (5, 6)];
@@ -65,12 +72,12 @@ pub struct BladedTransient {
     newton: Option<ArrowLu>,
     /// The last `factor_newton` went through `newton` (else through the dense LU).
     newton_arrow: bool,
-    // Gather/scatter buffers of the nonlinear elements (largest element size).
-    nl_q: Vec<f64>,
-    nl_v: Vec<f64>,
-    nl_f: Vec<f64>,
-    nl_dq: Vec<f64>,
-    nl_dv: Vec<f64>,
+    /// Structured residual products (constant speed, arrow pattern).
+    op: Option<ArrowProduct>,
+    /// Gather/scatter buffers of the nonlinear elements.
+    nl: NlBufs,
+    /// Harmonic forces A cos(ωt + φ) on coordinates: (coordinate, A, ω, φ in rad).
+    harmonics: Vec<(usize, f64, f64, f64)>,
 }
 
 impl std::fmt::Debug for BladedTransient {
@@ -100,6 +107,7 @@ impl BladedTransient {
                 )));
             }
         }
+        check_torsion_restrained(&sys, &speed)?;
         let big = nonlinear.iter().map(|e| e.dofs().len()).max().unwrap_or(0);
         // The arrow pattern, checked on two arbitrary instants (inter-blade entries zero,
         // blade mass blocks constant).
@@ -143,6 +151,10 @@ impl BladedTransient {
             SpeedProfile::Constant(w) => Harmonic::fit(&sys, w),
             SpeedProfile::Linear { .. } => None,
         };
+        let op = match speed {
+            SpeedProfile::Constant(w) if arrow => ArrowProduct::fit(&sys, w, &layout),
+            _ => None,
+        };
         let (harmonic, pm, f0) = match fit {
             Some((h, pm, f)) => (Some(h), pm, f),
             None => (
@@ -173,11 +185,9 @@ impl BladedTransient {
             mass,
             newton,
             newton_arrow: false,
-            nl_q: vec![0.0; big],
-            nl_v: vec![0.0; big],
-            nl_f: vec![0.0; big],
-            nl_dq: vec![0.0; big * big],
-            nl_dv: vec![0.0; big * big],
+            op,
+            nl: NlBufs::new(big),
+            harmonics: vec![],
             sys,
             speed,
             nonlinear,
@@ -194,6 +204,12 @@ impl BladedTransient {
         self.runs = (0..n).map(|j| (j, 0, n)).collect();
         self.mass = None;
         self.newton = None;
+        self.op = None;
+    }
+
+    /// Whether the residuals come from the structured products of [`operator`].
+    pub fn structured_residual(&self) -> bool {
+        self.op.is_some()
     }
 
     /// Whether the mass and Newton solves use the Schur complement on the rotor block.
@@ -237,45 +253,47 @@ impl BladedTransient {
             self.assembled_t = t;
         }
         self.f.copy_from_slice(&self.f0);
+        for &(i, amp, w, ph) in &self.harmonics {
+            self.f[i] += amp * (w * t + ph).cos();
+        }
+    }
+
+    /// Adds harmonic forces A cos(ωt + φ) on coordinates: `(coordinate, A, ω rad/s, φ rad)`
+    /// (N or N·m; the rotor coordinates are the first [`BladedSystem::n_rotor`]).
+    pub fn add_harmonic_forces(&mut self, forces: &[(usize, f64, f64, f64)]) -> Result<()> {
+        let n = self.f.len();
+        for &(i, amp, w, ph) in forces {
+            if i >= n || !(amp.is_finite() && w.is_finite() && ph.is_finite()) {
+                return Err(Error::Argument(format!(
+                    "harmonic force on coordinate {i} (amplitude {amp}, frequency {w} rad/s, \
+                     phase {ph} rad): the coordinate must be below {n} and the values finite"
+                )));
+            }
+        }
+        self.harmonics.extend_from_slice(forces);
+        // Cached f(t) no longer includes everything.
+        self.assembled_t = f64::NAN;
+        Ok(())
     }
 
     /// Adds the nonlinear forces into `self.f` and, with `jac = Some((cv, cq))`, subtracts
     /// cv ∂f/∂v + cq ∂f/∂q from `self.lu`.
     fn add_nonlinear(&mut self, t: f64, q: &[f64], v: &[f64], jac: Option<(f64, f64)>) {
-        let (eta, w) = (self.speed.angle(t), self.speed.speed(t));
-        for el in &self.nonlinear {
-            let d = el.dofs();
+        let tw = (t, self.speed.angle(t), self.speed.speed(t));
+        let (f, lu) = (&mut self.f, &mut self.lu);
+        each_element(&self.nonlinear, &mut self.nl, tw, q, v, |d, b| {
             let m = d.len();
             for (a, &g) in d.iter().enumerate() {
-                self.nl_q[a] = q[g];
-                self.nl_v[a] = v[g];
-            }
-            el.evaluate(
-                &NlInput {
-                    t,
-                    angle: eta,
-                    speed: w,
-                    q: &self.nl_q[..m],
-                    v: &self.nl_v[..m],
-                },
-                &mut NlOutput {
-                    f: &mut self.nl_f[..m],
-                    dfdq: &mut self.nl_dq[..m * m],
-                    dfdv: &mut self.nl_dv[..m * m],
-                },
-            );
-            for (a, &g) in d.iter().enumerate() {
-                self.f[g] += self.nl_f[a];
+                f[g] += b.f[a];
             }
             if let Some((cv, cq)) = jac {
                 for (a, &ga) in d.iter().enumerate() {
-                    for (b, &gb) in d.iter().enumerate() {
-                        self.lu[(ga, gb)] -=
-                            cv * self.nl_dv[a * m + b] + cq * self.nl_dq[a * m + b];
+                    for (c, &gc) in d.iter().enumerate() {
+                        lu[(ga, gc)] -= cv * b.dv[a * m + c] + cq * b.dq[a * m + c];
                     }
                 }
             }
-        }
+        });
     }
 
     /// F = f − C v − K q (+ f_nl, already in `self.f`) into `self.f`, column by column
@@ -400,6 +418,20 @@ impl SecondOrderSystem for BladedTransient {
     }
 
     fn residual(&mut self, t: f64, q: &[f64], v: &[f64], a: &[f64], r: &mut [f64]) -> Result<()> {
+        if let Some(op) = &mut self.op {
+            let tw = (t, self.speed.angle(t), self.speed.speed(t));
+            op.set_angle(tw.1);
+            op.apply(q, v, a, r);
+            for &(i, amp, w, ph) in &self.harmonics {
+                r[i] -= amp * (w * t + ph).cos();
+            }
+            each_element(&self.nonlinear, &mut self.nl, tw, q, v, |d, b| {
+                for (&g, &fg) in d.iter().zip(&b.f) {
+                    r[g] -= fg;
+                }
+            });
+            return Ok(());
+        }
         self.assemble(t);
         self.add_nonlinear(t, q, v, None);
         self.residual_products(q, v, a, r);

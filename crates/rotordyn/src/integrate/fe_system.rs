@@ -11,26 +11,30 @@
 //! Newton solve follows the nonlinear elements' Jacobians by a low-rank update of the
 //! factorisation (`lowrank`). Derivations: docs/theory/time-integration.md.
 
-use super::{SecondOrderSystem, SpeedProfile};
+use super::SpeedProfile;
 use crate::analysis::unbalance::Unbalance;
 use crate::assembly::{Dof, DofMap, RotorSystem};
 use crate::elements::bearing::{stamp, BearingCoefficients};
 use crate::elements::nonlinear::{NlInput, NlOutput, NonlinearElement};
 use crate::error::{Error, Result};
-use crate::linalg::band::{bandwidths, BandLu, BandMatrix};
+use crate::linalg::band::{bandwidths, BandMatrix};
 use crate::model::Bearing;
 
+mod blocks;
 mod dia;
 mod energy;
 mod lowrank;
 mod newton_lu;
 mod parts;
+mod system;
+mod torque;
+use blocks::{BlockLu, Split};
 use dia::{mul_add2, mul_add3, Dia};
 pub use energy::EnergyTerms;
-use lowrank::{LowRank, NlBlocks};
-use newton_lu::NewtonLu;
+use lowrank::LowRank;
 pub use parts::acceleration_stiffness;
 pub(crate) use parts::LinearParts;
+pub use torque::check_run_up;
 
 /// A harmonic force F = A cos(ω t + φ) on one DOF of a node.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -106,7 +110,7 @@ pub struct FeTransient {
     d_eff: Dia,
     k_eff: Dia,
     comb_at: (f64, f64),
-    m_lu: BandLu<f64>,
+    m_lu: BlockLu,
     bearings: Vec<Stamped>,
     bearing_speed: f64,
     speed: SpeedProfile,
@@ -124,7 +128,13 @@ pub struct FeTransient {
     nl_dq: Vec<f64>,
     nl_dv: Vec<f64>,
     s: BandMatrix<f64>,
-    s_lu: NewtonLu,
+    s_lu: BlockLu,
+    /// Uncoupled coordinate groups the mass and Newton matrices are factored over.
+    split: Option<Split>,
+    /// Nonlinear forces held fixed (lagged-force steps), in this system's coordinates.
+    lag: Option<Vec<f64>>,
+    /// [ca, cv, cq, Ω, Ω̇, bearing-mass speed] of the last Newton factorisation.
+    s_at: [f64; 6],
     /// Low-rank update of `s_lu` for the nonlinear elements' current Jacobians.
     lowrank: LowRank,
     tangent_update: bool,
@@ -133,6 +143,8 @@ pub struct FeTransient {
     dofs: DofMap,
     /// When true only gravity and the nonlinear forces act (static equilibrium).
     static_only: bool,
+    /// M e_rz: the run-up torque is −Ω̇ times it (`torque`; empty without torsion).
+    spin: Vec<f64>,
 }
 
 fn finite(what: &str, v: f64) -> Result<()> {
@@ -163,6 +175,7 @@ impl FeTransient {
         nl: Vec<Box<dyn NonlinearElement>>,
     ) -> Result<FeTransient> {
         let n = lin.m0.nrows();
+        lin.spin.check(&opts.speed)?;
         match opts.speed {
             SpeedProfile::Constant(w) => finite("speed", w)?,
             SpeedProfile::Linear { from, to, duration } => {
@@ -277,7 +290,27 @@ impl FeTransient {
             let bc = BearingCoefficients::of(&s.bearing, w0);
             stamp(&bc.m, s.node, s.link, &mut |i, j, v| m.add(i, j, v));
         }
-        let m_lu = m.lu().map_err(|e| {
+        // Groups of coordinates that nothing couples, from the assembled structure.
+        let bearing_dofs: Vec<Vec<usize>> = bearings
+            .iter()
+            .map(|s| {
+                s.node
+                    .iter()
+                    .chain(s.link.iter().flatten())
+                    .copied()
+                    .collect()
+            })
+            .collect();
+        let pairs = blocks::couplings(
+            &[&lin.m0, &lin.c0, &lin.k0, &lin.g, &lin.kacc],
+            bearing_dofs
+                .iter()
+                .map(|v| v.as_slice())
+                .chain(nl_off.windows(2).map(|w| &nl_map[w[0]..w[1]])),
+        );
+        let split = Split::find(n, &pairs);
+        let mut m_lu = BlockLu::new(split.as_ref());
+        m_lu.factor(&m).map_err(|e| {
             Error::Numerical(format!(
                 "transient: the mass matrix is singular ({e}); every DOF needs mass or inertia"
             ))
@@ -322,13 +355,17 @@ impl FeTransient {
             nl_dq: vec![0.0; nj],
             nl_dv: vec![0.0; nj],
             s: BandMatrix::zeros(n, kl, ku),
-            s_lu: NewtonLu::empty(),
+            s_lu: BlockLu::new(split.as_ref()),
+            split,
+            lag: None,
+            s_at: [f64::NAN; 6],
             lowrank: LowRank::default(),
             tangent_update: true,
             names: lin.names,
             index: lin.index,
             dofs,
             static_only: false,
+            spin: lin.spin.m_erz,
         })
     }
 
@@ -399,6 +436,12 @@ impl FeTransient {
         }
         for &(i, a, om, ph) in &self.harmonics {
             f[i] += a * (om * t + ph).cos();
+        }
+        if wd != 0.0 {
+            // The rigid spin's acceleration Ω̇ e_rz of the twist coordinates (`torque`).
+            for (fi, s) in f.iter_mut().zip(&self.spin) {
+                *fi -= s * wd;
+            }
         }
     }
 
@@ -484,7 +527,10 @@ impl FeTransient {
         self.prepare(w, wd);
         out.fill(0.0);
         self.add_external(t, out);
-        self.eval_nonlinear(t, q, v, Some(&mut *out));
+        match &self.lag {
+            Some(f) => out.iter_mut().zip(f).for_each(|(o, fi)| *o += fi),
+            None => self.eval_nonlinear(t, q, v, Some(&mut *out)),
+        }
         for o in out.iter_mut() {
             *o = -*o;
         }
@@ -492,114 +538,6 @@ impl FeTransient {
             Some(a) => mul_add3(&self.m, a, &self.d_eff, v, &self.k_eff, q, out),
             None => mul_add2(&self.d_eff, v, &self.k_eff, q, out),
         }
-    }
-}
-
-impl SecondOrderSystem for FeTransient {
-    fn dim(&self) -> usize {
-        self.n
-    }
-
-    fn acceleration(&mut self, t: f64, q: &[f64], v: &[f64], a: &mut [f64]) -> Result<()> {
-        self.eval(t, q, v, None, a);
-        for ai in a.iter_mut() {
-            *ai = -*ai;
-        }
-        if self.mass_varies && self.m_lu_speed != self.mass_speed {
-            Dia::write_band(&[(1.0, &self.m)], &mut self.m_band);
-            self.m_lu.factor(&self.m_band).map_err(|e| {
-                Error::Numerical(format!(
-                    "transient: the mass matrix with the bearing added mass at {:.6e} rad/s is singular ({e})",
-                    self.mass_speed
-                ))
-            })?;
-            self.m_lu_speed = self.mass_speed;
-        }
-        self.m_lu.solve_in_place(a);
-        Ok(())
-    }
-
-    fn residual(&mut self, t: f64, q: &[f64], v: &[f64], a: &[f64], r: &mut [f64]) -> Result<()> {
-        self.eval(t, q, v, Some(a), r);
-        Ok(())
-    }
-
-    fn factor_newton(
-        &mut self,
-        t: f64,
-        q: &[f64],
-        v: &[f64],
-        _a: &[f64],
-        ca: f64,
-        cv: f64,
-        cq: f64,
-    ) -> Result<()> {
-        let (w, wd) = self.speeds(t);
-        self.prepare(w, wd);
-        self.eval_nonlinear(t, q, v, None);
-        Dia::write_band(
-            &[(ca, &self.m), (cv, &self.d_eff), (cq, &self.k_eff)],
-            &mut self.s,
-        );
-        let sm = &mut self.s;
-        for e in 0..self.nl.len() {
-            let d = &self.nl_map[self.nl_off[e]..self.nl_off[e + 1]];
-            let nd = d.len();
-            let ja = self.nl_joff[e];
-            for (r, &i) in d.iter().enumerate() {
-                for (c, &j) in d.iter().enumerate() {
-                    let p = ja + r * nd + c;
-                    let val = cq * self.nl_dq[p] + cv * self.nl_dv[p];
-                    if val != 0.0 {
-                        sm.add(i, j, -val);
-                    }
-                }
-            }
-        }
-        self.lowrank.clear();
-        self.s_lu.factor(&self.s)?;
-        if self.tangent_update {
-            let nl = NlBlocks {
-                map: &self.nl_map,
-                off: &self.nl_off,
-                joff: &self.nl_joff,
-                dq: &self.nl_dq,
-                dv: &self.nl_dv,
-            };
-            self.lowrank.prepare(&mut self.s_lu, &nl, cq, cv);
-        }
-        Ok(())
-    }
-
-    /// Solves S x = b with the last factorisation, updated (when [`FeTransient::set_tangent_update`]
-    /// is on, the default) to the nonlinear elements' Jacobians at their latest evaluation
-    /// (the last residual), so that Newton's method on this system is exact in the nonlinear
-    /// elements without refactoring.
-    fn solve_newton(&mut self, b: &mut [f64]) -> Result<()> {
-        if self.s_lu.n() != self.n {
-            return Err(Error::Numerical(
-                "transient: solve_newton called before factor_newton".into(),
-            ));
-        }
-        self.s_lu.solve_in_place(b);
-        if self.tangent_update {
-            let nl = NlBlocks {
-                map: &self.nl_map,
-                off: &self.nl_off,
-                joff: &self.nl_joff,
-                dq: &self.nl_dq,
-                dv: &self.nl_dv,
-            };
-            self.lowrank.correct(&nl, b);
-        }
-        Ok(())
-    }
-
-    fn dof_name(&self, i: usize) -> String {
-        self.names
-            .get(i)
-            .cloned()
-            .unwrap_or_else(|| format!("dof {i}"))
     }
 }
 

@@ -42,6 +42,11 @@ pub struct HhtOptions {
     /// Newton stopping test: the scaled correction (in units of the tolerances), or the error
     /// left after it as estimated from the contraction rate, below this.
     pub newton_tol: f64,
+    /// Lagged forces (the scheme of ROSS's Newmark integration): the nonlinear forces of each
+    /// step are those of the state at its start, so a step is one linear solve with a
+    /// Newton matrix that leaves the nonlinear Jacobians out (factored once at a fixed step
+    /// and speed). First-order accurate in h in the nonlinear forces (docs/transient.md).
+    pub lagged_force: bool,
 }
 
 impl Default for HhtOptions {
@@ -59,6 +64,7 @@ impl Default for HhtOptions {
             fixed_step: None,
             newton_max_iter: 8,
             newton_tol: 1e-3,
+            lagged_force: false,
         }
     }
 }
@@ -114,7 +120,8 @@ enum Newton {
 ///
 /// Errors: bad options or initial state ([`Error::Argument`]), blow-up, NaN or step-size
 /// collapse ([`Error::Diverged`] naming time and coordinate), too many steps
-/// ([`Error::Numerical`]), and any error of the system.
+/// ([`Error::Numerical`]), lagged forces asked of a system without separate nonlinear
+/// forces ([`Error::Argument`]), and any error of the system.
 pub fn hht<S: SecondOrderSystem + ?Sized>(
     sys: &mut S,
     t0: f64,
@@ -124,6 +131,29 @@ pub fn hht<S: SecondOrderSystem + ?Sized>(
     opts: &HhtOptions,
 ) -> Result<TransientResult> {
     check_options(opts)?;
+    if !opts.lagged_force {
+        return run(sys, t0, q0, v0, out, opts);
+    }
+    if !sys.lag_nonlinear(None)? {
+        return Err(Error::Argument(
+            "hht: lagged_force: this system has no separate nonlinear forces to lag".into(),
+        ));
+    }
+    let res = run(sys, t0, q0, v0, out, opts);
+    // Forces follow the state again after the run, whatever its outcome.
+    let back = sys.lag_nonlinear(None);
+    res.and_then(|r| back.map(|_| r))
+}
+
+/// [`hht`] after the option checks.
+fn run<S: SecondOrderSystem + ?Sized>(
+    sys: &mut S,
+    t0: f64,
+    q0: &[f64],
+    v0: &[f64],
+    out: &OutputSpec,
+    opts: &HhtOptions,
+) -> Result<TransientResult> {
     let n = sys.dim();
     check_initial("hht", n, t0, q0, v0)?;
     let dofs = out.check(t0, n)?;
@@ -175,6 +205,8 @@ pub fn hht<S: SecondOrderSystem + ?Sized>(
     // correction Δ is at most η‖Δ‖, so a step may stop after one iteration. 1: unknown.
     let mut eta = 1.0f64;
     let mut eta_h = f64::NAN;
+    // Start time of the state the lagged forces were last evaluated at.
+    let mut lagged_at = f64::NAN;
 
     while t < t_end {
         if stats.steps + stats.rejected >= opts.max_steps {
@@ -189,6 +221,11 @@ pub fn hht<S: SecondOrderSystem + ?Sized>(
             h = t_end - t;
         }
         let ta = t + (1.0 + al) * h;
+        if opts.lagged_force && lagged_at != t {
+            sys.lag_nonlinear(Some((t, &q, &v)))?;
+            stats.evaluations += 1;
+            lagged_at = t;
+        }
         // Newmark predictor with a₁ = a.
         for i in 0..n {
             w.qp[i] = q[i] + h * v[i] + h * h * (0.5 - beta) * a[i];
@@ -231,6 +268,20 @@ pub fn hht<S: SecondOrderSystem + ?Sized>(
                 }
                 sys.solve_newton(&mut w.r)?;
                 stats.newton_iterations += 1;
+                if opts.lagged_force {
+                    // The step's equations are linear and the system keeps their matrix
+                    // current: one solve is the solution (to round-off).
+                    for (ai, d) in w.a1.iter_mut().zip(&w.r) {
+                        *ai += d;
+                    }
+                    set(&mut w, &q, &v);
+                    outcome = if w.r.iter().sum::<f64>().is_finite() {
+                        Newton::Converged
+                    } else {
+                        Newton::Failed(worst_share(&w, opts, beta * h * h, gamma * h))
+                    };
+                    break 'attempts;
+                }
                 // Scaled size of the correction; the coordinate with the largest share is only
                 // looked for when the iterations fail (w.r keeps the last correction).
                 let s = newton_sum(&w, opts, beta * h * h, gamma * h);
@@ -426,87 +477,4 @@ fn worst_share(w: &Work, o: &HhtOptions, cq: f64, cv: f64) -> usize {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// m ẍ + k x = 0 with m = 2, k = 8 (ω = 2): x = cos 2t.
-    struct Osc {
-        s: f64,
-    }
-    impl SecondOrderSystem for Osc {
-        fn dim(&self) -> usize {
-            1
-        }
-        fn acceleration(&mut self, _t: f64, q: &[f64], _v: &[f64], a: &mut [f64]) -> Result<()> {
-            a[0] = -4.0 * q[0];
-            Ok(())
-        }
-        fn residual(
-            &mut self,
-            _t: f64,
-            q: &[f64],
-            _v: &[f64],
-            a: &[f64],
-            r: &mut [f64],
-        ) -> Result<()> {
-            r[0] = 2.0 * a[0] + 8.0 * q[0];
-            Ok(())
-        }
-        fn factor_newton(
-            &mut self,
-            _: f64,
-            _: &[f64],
-            _: &[f64],
-            _: &[f64],
-            ca: f64,
-            _cv: f64,
-            cq: f64,
-        ) -> Result<()> {
-            self.s = 2.0 * ca + 8.0 * cq;
-            Ok(())
-        }
-        fn solve_newton(&mut self, b: &mut [f64]) -> Result<()> {
-            b[0] /= self.s;
-            Ok(())
-        }
-        fn dof_name(&self, _i: usize) -> String {
-            "x".into()
-        }
-    }
-
-    #[test]
-    fn adaptive_run_meets_the_tolerance() {
-        let out = OutputSpec::uniform(0.0, 10.0, 200);
-        let o = HhtOptions {
-            alpha: -0.1,
-            rtol: 1e-7,
-            atol: 1e-9,
-            ..Default::default()
-        };
-        let r = hht(&mut Osc { s: 0.0 }, 0.0, &[1.0], &[0.0], &out, &o).unwrap();
-        let err = r
-            .times
-            .iter()
-            .zip(&r.q)
-            .map(|(t, q)| (q - (2.0 * t).cos()).abs())
-            .fold(0.0, f64::max);
-        // The control bounds the local error per step by ~rtol·|q| = 1e-7; on this
-        // non-expansive problem the global error is at most the sum of the local errors.
-        let bound = (r.stats.steps as f64) * 1e-7;
-        assert!(err < bound, "error {err} vs bound {bound}, {:?}", r.stats);
-        // …and not far below it: the control does not waste steps (error within 20× of it).
-        assert!(err > bound / 20.0, "error {err} vs bound {bound}");
-        // The linear system converges in the first Newton iteration's check (≤ 2 per step).
-        assert!(r.stats.newton_iterations <= 3 * (r.stats.steps + r.stats.rejected));
-    }
-
-    #[test]
-    fn alpha_out_of_range_is_rejected() {
-        let out = OutputSpec::uniform(0.0, 1.0, 10);
-        let o = HhtOptions {
-            alpha: 0.2,
-            ..Default::default()
-        };
-        assert!(hht(&mut Osc { s: 0.0 }, 0.0, &[1.0], &[0.0], &out, &o).is_err());
-    }
-}
+mod tests;

@@ -49,4 +49,13 @@ pub trait SecondOrderSystem {
     fn solve_newton(&mut self, b: &mut [f64]) -> Result<()>;
     /// Human-readable name of coordinate `i` for messages, e.g. `node 3 x`.
     fn dof_name(&self, i: usize) -> String;
+    /// Lagged forces: with `Some((t, q, v))`, evaluates the nonlinear forces at that state and
+    /// holds them fixed in the following residuals, leaving their Jacobians out of the Newton
+    /// matrix, which the system then keeps current (refactored when its linear part changed),
+    /// so that one Newton solve solves a step; with `None`, forces follow the state again.
+    /// Returns false (and changes nothing) when the system has no separate nonlinear forces,
+    /// as by default.
+    fn lag_nonlinear(&mut self, _at: Option<(f64, &[f64], &[f64])>) -> Result<bool> {
+        Ok(false)
+    }
 }

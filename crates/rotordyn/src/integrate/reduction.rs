@@ -197,6 +197,7 @@ impl CraigBampton {
                 .collect(),
             from_global,
             names,
+            spin: full.spin.projected(wv),
         };
         Ok(CraigBampton {
             retained: b,

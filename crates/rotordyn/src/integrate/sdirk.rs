@@ -115,9 +115,9 @@ struct Work {
     qhat: Vec<f64>,
     vhat: Vec<f64>,
     r: Vec<f64>,
-    /// Newton weights h²γ²/(atol + rtol|q|), hγ/(atol_v + rtol|v|) at the step start.
+    /// Newton weights h²γ²/(atol + rtol|q|) at the step start (to name the worst
+    /// coordinate of a failed iteration).
     wq: Vec<f64>,
-    wv: Vec<f64>,
 }
 
 /// Newton state carried between stages and steps.
@@ -180,11 +180,11 @@ fn solve_stage<S: SecondOrderSystem + ?Sized>(
             // subtracting gives bitwise the correction −J⁻¹r.
             sys.solve_newton(&mut w.r)?;
             stats.newton_iterations += 1;
-            let mut s = 0.0;
             // Weights at the current stage iterate (as the error norm); the stage values
             // are then updated in the same pass (as `set`).
             let stage = w.qs[i].iter_mut().zip(w.vs[i].iter_mut());
             let hat = w.qhat.iter().zip(&w.vhat);
+            let mut s = 0.0;
             for (((ak, &dn), (qk, vk)), (&qh, &vh)) in
                 w.acc[i].iter_mut().zip(&w.r).zip(stage).zip(hat)
             {
@@ -272,7 +272,6 @@ pub fn sdirk<S: SecondOrderSystem + ?Sized>(
         vhat: z(),
         r: z(),
         wq: z(),
-        wv: z(),
     };
     let (mut qo, mut vo) = (z(), z());
     // Acceleration slope from the last step, for the stage predictors.
@@ -308,7 +307,6 @@ pub fn sdirk<S: SecondOrderSystem + ?Sized>(
         let hg = h * tab.gamma;
         for k in 0..n {
             w.wq[k] = hg * hg / (opts.atol + opts.rtol * q[k].abs());
-            w.wv[k] = hg / (opts.atol_v + opts.rtol * v[k].abs());
         }
         ns.fresh = false;
         if last_rejected {

@@ -4,6 +4,7 @@
 //! example ([`examples`]) or directly in Rust, and checked by [`Model::validate`].
 
 pub mod blades;
+pub mod drive;
 pub mod examples;
 pub mod lumped;
 pub mod native;
@@ -15,6 +16,7 @@ use serde::Serialize;
 use std::path::Path;
 
 use crate::error::{Error, Result};
+pub use drive::Drive;
 
 /// An isotropic elastic material.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -259,6 +261,8 @@ pub struct Model {
     pub point_masses: Vec<PointMass>,
     /// Bearings, seals and supports.
     pub bearings: Vec<Bearing>,
+    /// Torsional drives (motor couplings) that impose the speed on the torsion DOFs.
+    pub drives: Vec<Drive>,
     /// Degree-of-freedom groups kept.
     pub dofs: DofSelection,
     /// Blade stages on disk nodes.

@@ -30,6 +30,8 @@ struct File {
     #[serde(default)]
     pedestal: Vec<PedestalIn>,
     #[serde(default)]
+    drive: Vec<super::drive::DriveIn>,
+    #[serde(default)]
     blades: Vec<super::blades::BladeSetIn>,
     lumped: Option<super::lumped::LumpedIn>,
     #[serde(default)]
@@ -557,6 +559,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         disks,
         point_masses,
         bearings,
+        drives: super::drive::parse(&f.drive, origin)?,
         dofs,
         blades: super::blades::parse_sets(&f.blades, origin)?,
         nonlinear: super::nonlinear::parse(

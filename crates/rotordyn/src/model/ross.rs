@@ -295,6 +295,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         disks: vec![],
         point_masses: vec![],
         bearings: vec![],
+        drives: vec![],
         dofs: DofSelection::default(),
         blades: vec![],
         nonlinear: Default::default(),

@@ -128,6 +128,7 @@ fn check_bearing(origin: &str, i: usize, b: &Bearing, model: &Model) -> Result<(
 impl Model {
     /// Checks every value and reference; `origin` names the source in messages.
     pub fn validate(&self, origin: &str) -> Result<()> {
+        super::drive::check(self, origin)?;
         if let Some(l) = &self.lumped {
             l.validate(&format!("{origin}: lumped"))?;
             if self.shaft.is_empty() {

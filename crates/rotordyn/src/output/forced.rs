@@ -12,7 +12,7 @@ fn csv_err(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Argument(format!("{}: cannot write: {e}", path.display()))
 }
 
-fn write_csv(path: &Path, header: &[String], rows: &[Vec<String>]) -> Result<()> {
+pub(crate) fn write_csv(path: &Path, header: &[String], rows: &[Vec<String>]) -> Result<()> {
     let mut w = csv::Writer::from_path(path).map_err(|e| csv_err(path, e))?;
     w.write_record(header).map_err(|e| csv_err(path, e))?;
     for r in rows {
@@ -259,7 +259,7 @@ pub fn write_frf(dir: &Path, h: &FrfResult) -> Result<()> {
 }
 
 /// Two charts stacked into one SVG document (amplitude above, phase below).
-fn stack(top: &Chart, bottom: &Chart) -> String {
+pub(crate) fn stack(top: &Chart, bottom: &Chart) -> String {
     let (a, b) = (top.to_svg(), bottom.to_svg());
     let w = top.width.max(bottom.width);
     let h = top.height + bottom.height;
@@ -270,7 +270,7 @@ fn stack(top: &Chart, bottom: &Chart) -> String {
 }
 
 /// Unwraps a phase sequence in degrees (removes 360° jumps) for plotting.
-fn unwrap_deg(p: &[f64]) -> Vec<f64> {
+pub(crate) fn unwrap_deg(p: &[f64]) -> Vec<f64> {
     let mut out = Vec::with_capacity(p.len());
     let mut shift = 0.0;
     for (i, &v) in p.iter().enumerate() {

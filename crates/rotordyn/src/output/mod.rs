@@ -4,6 +4,8 @@ pub mod bladed_plots;
 pub mod csv_out;
 pub mod forced;
 pub mod plots;
+pub mod run_up_out;
 pub mod svg;
 pub mod table;
+pub mod time_history;
 pub mod transient_out;

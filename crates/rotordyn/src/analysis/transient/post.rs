@@ -5,8 +5,8 @@ use serde::Serialize;
 
 use super::{Channel, TransientRun};
 use crate::analysis::signal::{
-    self, amplitude, harmonic_fit, peaks, poincare_period, steady_start, PoincareSamples, Spectrum,
-    Waterfall, Window,
+    self, amplitude, harmonic_fit, order_track, peaks, poincare_period, steady_start, OrderTrack,
+    PoincareSamples, Spectrum, Waterfall, Window,
 };
 use crate::error::{Error, Result};
 use crate::integrate::{SpeedProfile, Stats};
@@ -65,6 +65,32 @@ pub struct AxisSummary {
     pub dominant: Vec<Dominant>,
 }
 
+/// Peak of the tracked 1× response of one direction over a run-up or coast-down.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TrackedPeak {
+    /// Largest 1× amplitude, zero-to-peak, m.
+    pub amplitude_m_0pk: f64,
+    /// Peak-to-peak of that 1× amplitude, m.
+    pub amplitude_m_pkpk: f64,
+    /// Mean speed of the window where it occurs, rad/s.
+    pub speed_rad_s: f64,
+    /// The same speed, rpm.
+    pub speed_rpm: f64,
+    /// Phase there, degrees (response ∝ cos(η + φ)).
+    pub phase_deg: f64,
+}
+
+/// Peaks of the tracked 1× response in x and y (run-ups and coast-downs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Tracked1x {
+    /// Revolutions per tracking window.
+    pub revs_per_window: f64,
+    /// Horizontal direction x.
+    pub x: TrackedPeak,
+    /// Vertical direction y.
+    pub y: TrackedPeak,
+}
+
 /// Steady-window summary of one recorded orbit.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ChannelSummary {
@@ -83,6 +109,8 @@ pub struct ChannelSummary {
     /// Revolutions after which the once-per-revolution samples repeat (1: synchronous,
     /// 2: period doubling, …), None if they do not within 8 (quasi-periodic or chaotic).
     pub poincare_period: Option<usize>,
+    /// Peaks of the tracked 1× response over the whole run (run-ups and coast-downs only).
+    pub tracked_1x: Option<Tracked1x>,
 }
 
 /// Summary of a transient run (the `--json` output).
@@ -127,6 +155,8 @@ pub struct ChannelSignals {
     pub poincare: PoincareSamples,
     /// Short-time spectra of x over the whole run (run-ups only).
     pub waterfall: Option<Waterfall>,
+    /// Tracked 1× component of (x, y) over the whole run (run-ups only).
+    pub order_track: Option<(OrderTrack, OrderTrack)>,
 }
 
 /// Everything derived from a run.
@@ -289,6 +319,23 @@ fn channel(
             )?)
         }
     };
+    let order_track = match run.profile {
+        SpeedProfile::Constant(_) => None,
+        SpeedProfile::Linear { .. } => {
+            // Whole revolutions per window: 1 up to 600 revolutions, then ~300–600 windows.
+            let total = (r.angle_rad[r.len() - 1] - r.angle_rad[0]) / (2.0 * std::f64::consts::PI);
+            let revs = (total / 300.0).floor().max(1.0);
+            let track = |rec: &[f64]| order_track(&r.angle_rad, &run.speed_rad_s, rec, 1.0, revs);
+            Some((track(&xs)?, track(&ys)?))
+        }
+    };
+    let tracked_1x = order_track.as_ref().and_then(|(tx, ty)| {
+        Some(Tracked1x {
+            revs_per_window: tx.revs_per_window,
+            x: tracked_peak(tx)?,
+            y: tracked_peak(ty)?,
+        })
+    });
     Ok((
         ChannelSummary {
             label: ch.label.clone(),
@@ -298,12 +345,26 @@ fn channel(
             orbit_max_radius_m: radius,
             poincare_samples: poincare.len(),
             poincare_period: period,
+            tracked_1x,
         },
         ChannelSignals {
             x_spectrum,
             y_spectrum,
             poincare,
             waterfall,
+            order_track,
         },
     ))
+}
+
+fn tracked_peak(t: &OrderTrack) -> Option<TrackedPeak> {
+    let i = t.peak()?;
+    let a = t.amplitude_m_0pk[i];
+    Some(TrackedPeak {
+        amplitude_m_0pk: a,
+        amplitude_m_pkpk: 2.0 * a,
+        speed_rad_s: t.speeds_rad_s[i],
+        speed_rpm: crate::units::rad_s_to_rpm(t.speeds_rad_s[i]),
+        phase_deg: t.phase_deg[i],
+    })
 }

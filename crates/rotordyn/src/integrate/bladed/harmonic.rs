@@ -10,7 +10,20 @@ use std::f64::consts::TAU;
 use crate::assembly::bladed::{BladedSystem, PeriodicMatrices};
 
 /// Number of samples (degree 2: 2·2 + 1).
-const SAMPLES: usize = 5;
+pub(super) const SAMPLES: usize = 5;
+
+/// The largest single load entering the forcing `fw` of `sys` at `speed` (a blade's
+/// centrifugal and weight loads, an eccentric mass's, or an entry of `fw`): the scale of
+/// the round-off of hub loads that cancel between symmetric blades.
+pub(super) fn load_scale(sys: &BladedSystem, speed: f64, fw: &[f64]) -> f64 {
+    let w2 = speed * speed;
+    let blade = sys.stages.iter().flat_map(|st| &st.blades);
+    blade
+        .map(|b| b.s1 * w2 + (b.mass + b.s1) * sys.gravity.abs())
+        .chain(sys.eccentricities.iter().map(|e| e.me.abs() * w2))
+        .chain(fw.iter().map(|x| x.abs()))
+        .fold(0.0f64, f64::max)
+}
 
 /// The varying entries of M, C, K, f at one constant speed, grouped by column: entry k has
 /// row `entries[k].0` and value a0 + a1 cos η + b1 sin η + a2 cos 2η + b2 sin 2η from
@@ -26,7 +39,8 @@ pub(super) struct Harmonic {
     coef: Vec<[f64; SAMPLES]>,
 }
 
-fn fourier(e: &[f64; SAMPLES]) -> [f64; SAMPLES] {
+/// Fourier coefficients [a0, a1, b1, a2, b2] of five equally spaced samples over one turn.
+pub(super) fn fourier(e: &[f64; SAMPLES]) -> [f64; SAMPLES] {
     let mut co = [0.0; SAMPLES];
     for (k, &x) in e.iter().enumerate() {
         let th = TAU * k as f64 / SAMPLES as f64;
@@ -137,13 +151,7 @@ impl Harmonic {
             // Forcing: relative to the largest single load that enters the sums (a blade's
             // centrifugal and weight loads, an eccentric mass's), as the hub loads of
             // symmetric rows cancel to round-off.
-            let w2 = speed * speed;
-            let blade = sys.stages.iter().flat_map(|st| &st.blades);
-            let s = blade
-                .map(|b| b.s1 * w2 + (b.mass + b.s1) * sys.gravity.abs())
-                .chain(sys.eccentricities.iter().map(|e| e.me.abs() * w2))
-                .chain(fw.iter().map(|x| x.abs()))
-                .fold(0.0f64, f64::max);
+            let s = load_scale(sys, speed, &fw);
             if f.iter().zip(&fw).any(|(a, b)| (a - b).abs() > 1e-10 * s) {
                 return None;
             }

@@ -179,13 +179,19 @@ pub(super) struct ArrowLu {
     blades: Vec<SmallLu>,
     /// A_i⁻¹ explicitly, m_i × m_i column-major (a product vectorises, substitution not).
     inv: Vec<Vec<f64>>,
+    /// The blade blocks A_i behind `inv` (m_i × m_i column-major), if `valid`: an unchanged
+    /// block keeps its inverse, a block equal to an earlier blade's copies it.
+    blk: Vec<Vec<f64>>,
+    valid: Vec<bool>,
     /// Work vector of the largest blade size.
     tmp: Vec<f64>,
     /// X_i = A_i⁻¹ A_{i r}, m_i × n_r column-major (columns with `nz` false unused).
     x: Vec<Vec<f64>>,
     /// Which columns of A_{i r} are nonzero.
     nz: Vec<Vec<bool>>,
-    /// A_{r i}, n_r × m_i column-major.
+    /// The rotor rows where A_{r i} has nonzeros.
+    rrows: Vec<Vec<usize>>,
+    /// Those rows of A_{r i}, each of length m_i, flat.
     rb: Vec<Vec<f64>>,
     /// LU of the Schur complement S.
     s: SmallLu,
@@ -199,9 +205,12 @@ impl ArrowLu {
         ArrowLu {
             blades: bl.iter().map(|&(_, m)| SmallLu::new(m)).collect(),
             inv: bl.iter().map(|&(_, m)| vec![0.0; m * m]).collect(),
+            blk: bl.iter().map(|&(_, m)| vec![0.0; m * m]).collect(),
+            valid: vec![false; bl.len()],
             tmp: vec![0.0; bl.iter().map(|b| b.1).max().unwrap_or(0)],
             x: bl.iter().map(|&(_, m)| vec![0.0; m * nr]).collect(),
             nz: bl.iter().map(|_| vec![false; nr]).collect(),
+            rrows: bl.iter().map(|_| Vec::with_capacity(nr)).collect(),
             rb: bl.iter().map(|&(_, m)| vec![0.0; m * nr]).collect(),
             s: SmallLu::new(nr),
             layout: layout.clone(),
@@ -216,24 +225,21 @@ impl ArrowLu {
         for (k, o) in self.s.a.chunks_exact_mut(nr.max(1)).zip(0..nr) {
             k.copy_from_slice(&a.col_as_slice(o)[..nr]);
         }
-        for (bi, &(off, m)) in self.layout.blocks.iter().enumerate() {
-            let lu = &mut self.blades[bi];
+        for bi in 0..self.layout.blocks.len() {
+            let (off, m) = self.layout.blocks[bi];
             if blades {
-                for (dst, j) in lu.a.chunks_exact_mut(m).zip(off..off + m) {
-                    dst.copy_from_slice(&a.col_as_slice(j)[off..off + m]);
-                }
-                lu.factor().map_err(|(k, p)| (off + k, p))?;
-                let inv = &mut self.inv[bi];
-                inv.fill(0.0);
-                for (k, col) in inv.chunks_exact_mut(m).enumerate() {
-                    col[k] = 1.0;
-                    lu.solve(col);
-                }
+                self.blade_inverse(a, bi).map_err(|(k, p)| (off + k, p))?;
             }
             let inv = &self.inv[bi];
-            let rb = &mut self.rb[bi];
-            for (dst, j) in rb.chunks_exact_mut(nr.max(1)).zip(off..off + m) {
-                dst.copy_from_slice(&a.col_as_slice(j)[..nr]);
+            let (rrows, rb) = (&mut self.rrows[bi], &mut self.rb[bi]);
+            rrows.clear();
+            for i in 0..nr {
+                if (off..off + m).any(|j| a[(i, j)] != 0.0) {
+                    for (dst, j) in rb[rrows.len() * m..].iter_mut().zip(off..off + m) {
+                        *dst = a[(i, j)];
+                    }
+                    rrows.push(i);
+                }
             }
             let x = &mut self.x[bi];
             for j in 0..nr {
@@ -247,14 +253,46 @@ impl ArrowLu {
                 mat_vec(inv, col, xj);
                 // S[:, j] −= A_{r i} X_i[:, j].
                 let sj = &mut self.s.a[j * nr..(j + 1) * nr];
-                for (rk, &xk) in rb.chunks_exact(nr).zip(xj.iter()) {
-                    for (s, &r) in sj.iter_mut().zip(rk) {
-                        *s -= r * xk;
-                    }
+                for (&i, rk) in rrows.iter().zip(rb.chunks_exact(m)) {
+                    sj[i] -= dot(rk, xj);
                 }
             }
         }
         self.s.factor()
+    }
+
+    /// A_i⁻¹ of blade `bi` of `a` into `inv[bi]`, unless its block is unchanged since the
+    /// last call or equal to that of an earlier blade (then copied). `Err((k, p))`: zero or
+    /// non-finite pivot p at the blade's coordinate k.
+    fn blade_inverse(&mut self, a: &Mat<f64>, bi: usize) -> Result<(), (usize, f64)> {
+        let (off, m) = self.layout.blocks[bi];
+        let col = |j: usize| &a.col_as_slice(off + j)[off..off + m];
+        let blk = &self.blk[bi];
+        if self.valid[bi] && (0..m).all(|j| col(j) == &blk[j * m..(j + 1) * m]) {
+            return Ok(());
+        }
+        self.valid[bi] = false;
+        for (dst, j) in self.blk[bi].chunks_exact_mut(m).zip(0..m) {
+            dst.copy_from_slice(col(j));
+        }
+        let (before, rest) = self.inv.split_at_mut(bi);
+        let inv = &mut rest[0];
+        let blk = &self.blk[bi];
+        let twin = (0..bi).find(|&j| self.valid[j] && self.blk[j] == *blk);
+        if let Some(j) = twin {
+            inv.copy_from_slice(&before[j]);
+        } else {
+            let lu = &mut self.blades[bi];
+            lu.a.copy_from_slice(blk);
+            lu.factor()?;
+            inv.fill(0.0);
+            for (k, col) in inv.chunks_exact_mut(m).enumerate() {
+                col[k] = 1.0;
+                lu.solve(col);
+            }
+        }
+        self.valid[bi] = true;
+        Ok(())
     }
 
     /// Solves A x = b with the last factorisation, `b` in and out.
@@ -266,10 +304,8 @@ impl ArrowLu {
             let tmp = &mut self.tmp[..m];
             mat_vec(&self.inv[bi], y, tmp);
             y.copy_from_slice(tmp);
-            for (rk, &yk) in self.rb[bi].chunks_exact(nr.max(1)).zip(y.iter()) {
-                for (s, &r) in br.iter_mut().zip(rk) {
-                    *s -= r * yk;
-                }
+            for (&i, rk) in self.rrows[bi].iter().zip(self.rb[bi].chunks_exact(m)) {
+                br[i] -= dot(rk, y);
             }
         }
         self.s.solve(br);
@@ -285,6 +321,11 @@ impl ArrowLu {
             }
         }
     }
+}
+
+/// a · b.
+pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// y = A x for a square column-major A.

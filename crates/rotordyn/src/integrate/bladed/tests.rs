@@ -1,6 +1,8 @@
 use super::*;
 use crate::assembly::bladed::BladedSystem;
+use crate::elements::nonlinear::{NlInput, NlOutput};
 use crate::model::examples;
+use schur::{ArrowLu, Layout};
 
 /// The example system without damping, gravity and eccentricity (conservative).
 fn conservative() -> BladedSystem {
@@ -219,7 +221,8 @@ fn hub_elements(sys: &BladedSystem) -> Vec<Box<dyn NonlinearElement>> {
     ]
 }
 
-/// The lumped example (damped, gravity, eccentric) and an FE rotor with a blade row.
+/// The lumped example (damped, gravity, eccentric) and an FE rotor with a blade row and a
+/// drive (a run-up needs its twist restrained).
 fn arrow_systems() -> Vec<(&'static str, BladedSystem)> {
     use crate::assembly::RotorSystem;
     use crate::model::Model;
@@ -227,7 +230,7 @@ fn arrow_systems() -> Vec<(&'static str, BladedSystem)> {
     let text = examples::FRISWELL_TOML.to_string()
         + "\n[[blades]]\nnode = 4\ncount = 5\nlength = 0.1\nroot_radius = 0.175\n\
            width_root = 0.01\nthickness_root = 0.03\nE = 211e9\nG = 81.2e9\nrho = 7810.0\n\
-           elements = 3\n";
+           elements = 3\n\n[[drive]]\nnode = 0\nstiffness = 1e5\n";
     let model = Model::from_toml_str(&text, "bladed.toml").unwrap();
     let rs = RotorSystem::assemble(&model).unwrap();
     let fe = BladedSystem::from_model(&model, &rs, 300.0).unwrap();
@@ -370,6 +373,10 @@ fn constant_speed_fourier_entries_equal_direct_assembly() {
         let varying = fast
             .angle_dependent_entries()
             .expect("fit at constant speed");
+        assert!(
+            fast.structured_residual(),
+            "{name}: structured residual not used"
+        );
         // Not vacuous: the blade coupling terms do vary (several per blade coordinate).
         assert!(varying > n, "{name}: only {varying} varying entries");
         let mut direct = BladedTransient::new(sys.clone(), sp, hub_elements(&sys)).unwrap();
@@ -402,4 +409,36 @@ fn constant_speed_fourier_entries_equal_direct_assembly() {
     };
     let tr = BladedTransient::new(sys, sp, vec![]).unwrap();
     assert!(tr.angle_dependent_entries().is_none());
+    assert!(!tr.structured_residual());
+}
+
+#[test]
+fn reused_and_shared_blade_inverses_equal_fresh_factorisations() {
+    // The Schur solver keeps a blade block's inverse while the block is unchanged and
+    // copies it to blades with an equal block; both must give bitwise the solution of a
+    // fresh factorisation (the same operations on the same numbers).
+    let sys = BladedSystem::from_lumped(&examples::brsb().lumped.unwrap()).unwrap();
+    let n = sys.n();
+    let layout = Layout::of(&sys);
+    assert!(layout.blocks.len() > 1);
+    let hg = 1e-5;
+    let mut reused = ArrowLu::new(&layout);
+    for (k, eta) in [0.3, 0.3, 2.1].into_iter().enumerate() {
+        let pm = sys.periodic_matrices(eta, 700.0, 0.0);
+        let mut a = Mat::from_fn(n, n, |i, j| {
+            pm.m[(i, j)] + hg * pm.c[(i, j)] + hg * hg * pm.k[(i, j)]
+        });
+        // The second factorisation changes one blade entry (as a rub tangent does).
+        if k == 1 {
+            let o = layout.blocks[1].0;
+            a[(o + 3, o + 3)] += 0.1;
+        }
+        reused.factor(&a, true).unwrap();
+        let mut fresh = ArrowLu::new(&layout);
+        fresh.factor(&a, true).unwrap();
+        let (mut x1, mut x2) = (noise(k as u64, n), noise(k as u64, n));
+        reused.solve(&mut x1);
+        fresh.solve(&mut x2);
+        assert_eq!(x1, x2, "factorisation {k}");
+    }
 }

@@ -11,7 +11,7 @@
 //! one band solve plus an m × m dense solve; Z (m band solves) is formed once per
 //! factorisation. I + Γ W is singular exactly when S is (det S = det S_f · det(I + Γ W)).
 
-use super::newton_lu::NewtonLu;
+use super::blocks::BlockLu;
 
 /// Largest number of nonlinear DOFs the update is used for (cost m³/3 per solve).
 pub(crate) const MAX_RANK: usize = 24;
@@ -58,7 +58,7 @@ impl LowRank {
 
     /// Sets up Z, W and J₀ for the factorisation `lu` made with coefficients (cq, cv) and the
     /// Jacobians in `nl`.
-    pub(crate) fn prepare(&mut self, lu: &mut NewtonLu, nl: &NlBlocks, cq: f64, cv: f64) {
+    pub(crate) fn prepare(&mut self, lu: &mut BlockLu, nl: &NlBlocks, cq: f64, cv: f64) {
         let m = nl.map.len();
         self.ready = false;
         if m == 0 || m > MAX_RANK {

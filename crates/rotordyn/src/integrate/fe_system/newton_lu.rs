@@ -26,6 +26,12 @@ pub(crate) struct NewtonLu {
     ku: usize,
     /// Unpivoted L\U in band storage (leading dimension kl + ku + 1, diagonal at row ku).
     plain: Vec<f64>,
+    /// Reciprocals of U's diagonal (a multiplication instead of a division in the chain of
+    /// dependent operations of the back substitution).
+    inv_diag: Vec<f64>,
+    /// Row-wise copies of the factors for the substitutions: n × kl entries of L (row j:
+    /// columns j − kl .. j − 1) then n × ku of D⁻¹U (row j: columns j + ku down to j + 1).
+    rows: Vec<f64>,
     use_plain: bool,
     pivoted: BandLu<f64>,
     /// Test vectors of the check (3 n).
@@ -40,15 +46,12 @@ impl NewtonLu {
             kl: 0,
             ku: 0,
             plain: Vec::new(),
+            inv_diag: Vec::new(),
+            rows: Vec::new(),
             use_plain: false,
             pivoted: BandLu::empty(),
             work: Vec::new(),
         }
-    }
-
-    /// Order of the factored matrix (0 before the first factorisation).
-    pub(crate) fn n(&self) -> usize {
-        self.n
     }
 
     /// True when the last factorisation is the unpivoted one.
@@ -101,7 +104,25 @@ impl NewtonLu {
                 }
             }
         }
-        a.iter().all(|v| v.is_finite())
+        if !a.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        self.inv_diag.clear();
+        self.inv_diag
+            .extend((0..n).map(|j| 1.0 / self.plain[j * ld + ku]));
+        let a = &self.plain;
+        self.rows.clear();
+        self.rows.resize(n * (kl + ku), 0.0);
+        let (l, u) = self.rows.split_at_mut(n * kl);
+        for j in 0..n {
+            for k in 1..=kl.min(j) {
+                l[j * kl + kl - k] = a[(j - k) * ld + ku + k];
+            }
+            for k in 1..=ku.min(n - 1 - j) {
+                u[j * ku + ku - k] = a[(j + k) * ld + ku - k] * self.inv_diag[j];
+            }
+        }
+        true
     }
 
     /// Componentwise backward error of one unpivoted solve below [`BACKWARD_TOL`].
@@ -141,30 +162,67 @@ impl NewtonLu {
     /// products, whose sums form one dependency chain per row).
     fn solve_plain(&self, x: &mut [f64]) {
         let (n, kl, ku) = (self.n, self.kl, self.ku);
-        let ld = kl + ku + 1;
-        let a = &self.plain;
-        for j in 0..n {
-            let xj = x[j];
-            if xj == 0.0 {
-                continue;
-            }
-            let km = kl.min(n - 1 - j);
-            let d = j * ld + ku;
-            for (xi, l) in x[j + 1..=j + km].iter_mut().zip(&a[d + 1..=d + km]) {
-                *xi -= l * xj;
+        let (l, u) = self.rows.split_at(n * kl);
+        // Row-wise substitutions with the bandwidth a compile-time constant (loops unrolled)
+        // and the last two unknowns kept in registers: the chain of dependent operations
+        // from one unknown to the next is then one multiply and one subtract, where the
+        // column-wise form also waits for a store and a reload. The subtractions run in the
+        // column-wise order (oldest unknown first), so the results are the same.
+        macro_rules! fixed {
+            ($f:ident, $w:expr, $args:tt, $($k:literal)*) => {
+                match $w {
+                    $($k => { $f::<$k> $args; true })*
+                    _ => false,
+                }
+            };
+        }
+        let done = fixed!(forward_rows, kl, (l, x), 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+        if !done {
+            for j in 0..n {
+                self.forward_column(j, x);
             }
         }
-        for j in (0..n).rev() {
-            let d = j * ld + ku;
-            let xj = x[j] / a[d];
-            x[j] = xj;
-            if xj == 0.0 {
-                continue;
+        let done =
+            fixed!(back_rows, ku, (u, &self.inv_diag, x), 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+        if !done {
+            for j in (0..n).rev() {
+                self.back_column(j, x);
             }
-            let i0 = j.saturating_sub(ku);
-            for (xi, u) in x[i0..j].iter_mut().zip(&a[d - (j - i0)..d]) {
-                *xi -= u * xj;
-            }
+        }
+    }
+
+    /// Column `j` of the forward substitution with the unpivoted factors (L y = b).
+    #[inline(always)]
+    fn forward_column(&self, j: usize, x: &mut [f64]) {
+        let (n, kl, ku) = (self.n, self.kl, self.ku);
+        let xj = x[j];
+        if xj == 0.0 {
+            return;
+        }
+        let km = kl.min(n - 1 - j);
+        let d = j * (kl + ku + 1) + ku;
+        for (xi, l) in x[j + 1..=j + km]
+            .iter_mut()
+            .zip(&self.plain[d + 1..=d + km])
+        {
+            *xi -= l * xj;
+        }
+    }
+
+    /// Column `j` of the back substitution with the unpivoted factors (U x = y), after
+    /// columns j + 1.. .
+    #[inline(always)]
+    fn back_column(&self, j: usize, x: &mut [f64]) {
+        let (kl, ku) = (self.kl, self.ku);
+        let d = j * (kl + ku + 1) + ku;
+        let xj = x[j] * self.inv_diag[j];
+        x[j] = xj;
+        if xj == 0.0 {
+            return;
+        }
+        let i0 = j.saturating_sub(ku);
+        for (xi, u) in x[i0..j].iter_mut().zip(&self.plain[d - (j - i0)..d]) {
+            *xi -= u * xj;
         }
     }
 
@@ -176,6 +234,73 @@ impl NewtonLu {
         } else {
             self.pivoted.solve_in_place(x);
         }
+    }
+}
+
+/// L y = b in place by rows, W = kl (`l`: row j holds columns j − W .. j − 1).
+fn forward_rows<const W: usize>(l: &[f64], x: &mut [f64]) {
+    let n = x.len();
+    for j in 0..W.min(n) {
+        let mut s = x[j];
+        for t in W - j..W {
+            s -= l[j * W + t] * x[j + t - W];
+        }
+        x[j] = s;
+    }
+    if n <= W {
+        return;
+    }
+    let (mut p2, mut p1) = (if W >= 2 { x[W - 2] } else { 0.0 }, x[W - 1]);
+    for j in W..n {
+        let lr: &[f64; W] = l[j * W..(j + 1) * W].try_into().expect("row of L");
+        let xs = &x[j - W..j];
+        let mut s = x[j];
+        for t in 0..W.saturating_sub(2) {
+            s -= lr[t] * xs[t];
+        }
+        if W >= 2 {
+            s -= lr[W - 2] * p2;
+        }
+        s -= lr[W - 1] * p1;
+        x[j] = s;
+        p2 = p1;
+        p1 = s;
+    }
+}
+
+/// D U' x = y in place by rows, W = ku (`u`: row j holds U's columns j + W down to j + 1
+/// divided by the pivot, `inv`: reciprocal pivots).
+fn back_rows<const W: usize>(u: &[f64], inv: &[f64], x: &mut [f64]) {
+    let n = x.len();
+    let tail = W.min(n);
+    for j in (n - tail..n).rev() {
+        let mut s = x[j] * inv[j];
+        for t in 0..W {
+            let k = j + W - t;
+            if k < n {
+                s -= u[j * W + t] * x[k];
+            }
+        }
+        x[j] = s;
+    }
+    if n <= W {
+        return;
+    }
+    let (mut p2, mut p1) = (if W >= 2 { x[n - W + 1] } else { 0.0 }, x[n - W]);
+    for j in (0..n - W).rev() {
+        let ur: &[f64; W] = u[j * W..(j + 1) * W].try_into().expect("row of U");
+        let xs = &x[j + 1..j + W + 1];
+        let mut s = x[j] * inv[j];
+        for t in 0..W.saturating_sub(2) {
+            s -= ur[t] * xs[W - 1 - t];
+        }
+        if W >= 2 {
+            s -= ur[W - 2] * p2;
+        }
+        s -= ur[W - 1] * p1;
+        x[j] = s;
+        p2 = p1;
+        p1 = s;
     }
 }
 

@@ -55,6 +55,8 @@ pub(crate) struct LinearParts {
     /// Coordinate of each full-model DOF (identity for the full model).
     pub from_global: Vec<Option<usize>>,
     pub names: Vec<String>,
+    /// The rigid spin's mass column M e_rz and whether a drive restrains torsion.
+    pub spin: super::torque::SpinLoad,
 }
 
 impl LinearParts {
@@ -99,6 +101,7 @@ impl LinearParts {
                     None => format!("dof {i}"),
                 })
                 .collect(),
+            spin: super::torque::SpinLoad::of(sys),
         })
     }
 

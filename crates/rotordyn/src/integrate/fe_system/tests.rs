@@ -1,5 +1,6 @@
 use super::*;
 use crate::analysis::static_load::{static_analysis, StaticOptions};
+use crate::integrate::SecondOrderSystem;
 use crate::model::examples;
 
 /// A cubic spring to ground on two DOFs with velocity coupling, for Jacobian checks.
@@ -27,6 +28,8 @@ impl NonlinearElement for Cubic {
 
 fn friswell_damped() -> RotorSystem {
     let mut m = examples::friswell_5_9_1(6);
+    // Free in torsion (no [[drive]]): run-ups need torsion off.
+    m.dofs.torsion = false;
     for b in &mut m.bearings {
         *b = Bearing::isotropic(b.node, 1e6, 200.0, &b.tag);
     }
@@ -291,6 +294,7 @@ fn dense_residual(
 fn fused_residual_equals_the_dense_formula_as_the_speed_changes() {
     // Speed-dependent bearing (two table points) so that C_b, K_b change with Ω as well.
     let mut model = examples::friswell_5_9_1(6);
+    model.dofs.torsion = false; // free in torsion: a run-up needs a drive
     {
         use crate::model::Coefficient::{Constant, Table};
         let b = &mut model.bearings[0];
@@ -451,6 +455,7 @@ fn bearing_added_mass_follows_the_speed_on_a_run_up() {
     // and acceleration() must solve with it.
     use crate::model::Coefficient::Table;
     let mut model = examples::friswell_5_9_1(6);
+    model.dofs.torsion = false; // free in torsion: a run-up needs a drive
     let node = model.bearings[1].node;
     let mut b = Bearing::isotropic(node, 1e6, 200.0, "fluid");
     b.speeds = vec![50.0, 250.0];
