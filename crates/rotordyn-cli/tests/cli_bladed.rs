@@ -3,7 +3,7 @@
 //! transient runs of blade rows on a finite-element rotor (gravity, unbalance).
 
 mod common;
-use common::{friswell_damped_text, json, repo, run};
+use common::{check_20hz_line_against_frf, friswell_damped_text, json, repo, run};
 
 fn brsb() -> String {
     repo().join("examples/brsb.toml").display().to_string()
@@ -451,25 +451,6 @@ fn harmonic_force_on_a_bladed_fe_rotor_gives_the_rigid_disk_receptance() {
         "1e-12",
         "--json",
     ]);
-    for out in ["x", "y"] {
-        let h = json(&[
-            "frf",
-            &p,
-            "--speed",
-            "1000rpm",
-            "--input",
-            "2:y",
-            "--output",
-            &format!("4:{out}"),
-            "--frequencies",
-            "20hz:20hz:1",
-            "--json",
-        ]);
-        let want = 100.0 * h["amplitude"][0].as_f64().unwrap();
-        let line = &t["channels"][0][out]["dominant"][0];
-        let got = line["amplitude_m_0pk"].as_f64().unwrap();
-        assert!((line["frequency_hz"].as_f64().unwrap() / 20.0 - 1.0).abs() < 1e-6);
-        assert!((got / want - 1.0).abs() < 1e-8, "{out}: {got} vs {want} m");
-    }
+    check_20hz_line_against_frf(&t, &p, "1000rpm", 1e-8);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -2,7 +2,7 @@
 //! frequency response of `rotordyn frf`, and their argument errors.
 
 mod common;
-use common::{friswell_damped_text, json, repo, run};
+use common::{check_20hz_line_against_frf, friswell_damped_text, json, repo, run};
 
 /// Friswell's rotor with 2e4 N·s/m on both bearings (the start-up transient dies out).
 fn damped_model(dir: &std::path::Path) -> String {
@@ -43,28 +43,7 @@ fn steady_response_to_a_harmonic_force_equals_the_receptance() {
         "1e-8",
         "--json",
     ]);
-    for out in ["x", "y"] {
-        let h = json(&[
-            "frf",
-            &m,
-            "--speed",
-            "3000rpm",
-            "--input",
-            "2:y",
-            "--output",
-            &format!("4:{out}"),
-            "--frequencies",
-            "20hz:20hz:1",
-            "--json",
-        ]);
-        let want = 100.0 * h["amplitude"][0].as_f64().unwrap();
-        let line = &t["channels"][0][out]["dominant"][0];
-        let f = line["frequency_hz"].as_f64().unwrap();
-        let got = line["amplitude_m_0pk"].as_f64().unwrap();
-        eprintln!("{out}: {got:e} vs {want:e} m at {f} Hz");
-        assert!((f / 20.0 - 1.0).abs() < 1e-6, "{out}: line at {f} Hz");
-        assert!((got / want - 1.0).abs() < 1e-8, "{out}: {got} vs {want} m");
-    }
+    check_20hz_line_against_frf(&t, &m, "3000rpm", 1e-8);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

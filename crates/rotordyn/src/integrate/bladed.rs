@@ -509,21 +509,7 @@ fn nonzero_runs(
                 .iter()
                 .any(|a| a[(i, j)] != 0.0)
         };
-        let mut open: Option<(usize, usize)> = None;
-        for i in (0..nr).chain(lo..hi).filter(|&i| nz(i)) {
-            open = match open {
-                // Gaps of up to two zero rows are cheaper to multiply than to split.
-                Some((a, b)) if i <= b + 2 => Some((a, i + 1)),
-                Some((a, b)) => {
-                    runs.push((j, a, b));
-                    Some((i, i + 1))
-                }
-                None => Some((i, i + 1)),
-            };
-        }
-        if let Some((a, b)) = open {
-            runs.push((j, a, b));
-        }
+        operator::push_runs(j, (0..nr).chain(lo..hi).filter(|&i| nz(i)), &mut runs);
     }
     runs
 }

@@ -20,6 +20,7 @@ use crate::assembly::bladed::{BladedSystem, PeriodicMatrices};
 
 mod band;
 mod lowrank;
+pub(super) use band::push_runs;
 use band::{runs_of, Band};
 use lowrank::{axpy, dot, eval, LowRank};
 

@@ -8,22 +8,32 @@ use super::Blade;
 pub(super) fn runs_of(n: usize, nz: impl Fn(usize, usize) -> bool) -> Vec<(usize, usize, usize)> {
     let mut runs = Vec::new();
     for j in 0..n {
-        let mut open: Option<(usize, usize)> = None;
-        for i in (0..n).filter(|&i| nz(i, j)) {
-            open = match open {
-                Some((a, b)) if i <= b + 2 => Some((a, i + 1)),
-                Some((a, b)) => {
-                    runs.push((j, a, b));
-                    Some((i, i + 1))
-                }
-                None => Some((i, i + 1)),
-            };
-        }
-        if let Some((a, b)) = open {
-            runs.push((j, a, b));
-        }
+        push_runs(j, (0..n).filter(|&i| nz(i, j)), &mut runs);
     }
     runs
+}
+
+/// Appends to `runs` the (column `j`, first row, end row) runs covering the increasing
+/// nonzero `rows`, gaps of up to two zero rows merged.
+pub(in crate::integrate::bladed) fn push_runs(
+    j: usize,
+    rows: impl Iterator<Item = usize>,
+    runs: &mut Vec<(usize, usize, usize)>,
+) {
+    let mut open: Option<(usize, usize)> = None;
+    for i in rows {
+        open = match open {
+            Some((a, b)) if i <= b + 2 => Some((a, i + 1)),
+            Some((a, b)) => {
+                runs.push((j, a, b));
+                Some((i, i + 1))
+            }
+            None => Some((i, i + 1)),
+        };
+    }
+    if let Some((a, b)) = open {
+        runs.push((j, a, b));
+    }
 }
 
 /// The blade blocks together as one banded block-diagonal matrix, stored by diagonals:
