@@ -116,9 +116,9 @@ pub fn run(a: &BladeArgs) -> Result<()> {
         }
     };
     if a.output.json {
-        println!("{}", serde_json::to_string_pretty(&fan)?);
+        outln!("{}", serde_json::to_string_pretty(&fan)?);
     } else {
-        print!("{}", fan_table(&fan));
+        out!("{}", fan_table(&fan));
     }
     if let Some(out) = &a.output.out {
         std::fs::create_dir_all(out)

@@ -72,7 +72,7 @@ pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result
     if out.json {
         print_json(&r)?;
     } else {
-        print!("{}", modal_table(&r));
+        out!("{}", modal_table(&r));
     }
     if let Some(dir) = &out.out {
         out_dir(dir)?;
@@ -127,7 +127,7 @@ pub fn campbell(
     if out.json {
         print_json(&c)?;
     } else {
-        print!("{}", campbell_table(&c));
+        out!("{}", campbell_table(&c));
     }
     if let Some(dir) = &out.out {
         out_dir(dir)?;

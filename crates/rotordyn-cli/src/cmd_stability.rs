@@ -112,9 +112,9 @@ pub fn run(a: &StabilityArgs) -> Result<()> {
     };
     let r = stability(&model, &opts)?;
     if a.output.json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
+        outln!("{}", serde_json::to_string_pretty(&r)?);
     } else {
-        print!("{}", stability_table(&r));
+        out!("{}", stability_table(&r));
     }
     if let Some(dir) = &a.output.out {
         write_files(dir, &r)?;

@@ -95,9 +95,9 @@ pub fn run(a: &StaticArgs) -> Result<()> {
     };
     let r = static_analysis(&model, &sys, &opts)?;
     if a.output.json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
+        outln!("{}", serde_json::to_string_pretty(&r)?);
     } else {
-        print!("{}", static_table(&r));
+        out!("{}", static_table(&r));
     }
     if let Some(dir) = &a.output.out {
         std::fs::create_dir_all(dir)

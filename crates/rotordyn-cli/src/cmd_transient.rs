@@ -290,7 +290,7 @@ pub fn run(a: &TransientArgs) -> Result<()> {
     if a.output.json {
         print_json(&post.summary)?;
     } else {
-        print!("{}", transient_out::transient_table(&post.summary));
+        out!("{}", transient_out::transient_table(&post.summary));
     }
     if let Some(dir) = &a.output.out {
         out_dir(dir)?;

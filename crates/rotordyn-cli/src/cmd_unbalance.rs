@@ -275,11 +275,11 @@ fn run_unbalance(
         if let (Some(rep), Some(obj)) = (&report, v.as_object_mut()) {
             obj.insert("api684".into(), serde_json::to_value(rep)?);
         }
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        print!("{}", forced::unbalance_table(&r));
+        out!("{}", forced::unbalance_table(&r));
         if let Some(rep) = &report {
-            print!("\n{}", rotordyn::analysis::api684::report_table(rep));
+            out!("\n{}", rotordyn::analysis::api684::report_table(rep));
         }
     }
     if let Some(dir) = &out.out {
@@ -316,9 +316,9 @@ fn run_frf(
     let sys = load(path)?;
     let h = unbalance::frf(&sys, speed, input, output, &freqs, kind)?;
     if out.json {
-        println!("{}", serde_json::to_string_pretty(&h)?);
+        outln!("{}", serde_json::to_string_pretty(&h)?);
     } else {
-        print!("{}", forced::frf_table(&h));
+        out!("{}", forced::frf_table(&h));
     }
     if let Some(dir) = &out.out {
         out_dir(dir)?;

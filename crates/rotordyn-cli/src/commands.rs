@@ -16,24 +16,24 @@ use crate::OutputArgs;
 pub fn demo(out: &Path) -> Result<()> {
     let model = examples::friswell_5_9_1(6);
     let sys = RotorSystem::assemble(&model)?;
-    println!("{} — {} DOFs\n", model.name, sys.n());
+    outln!("{} — {} DOFs\n", model.name, sys.n());
     let r = analysis::modal(
         &sys,
         units::rpm_to_rad_s(4000.0),
         &ModalOptions { n_modes: Some(8) },
     )?;
-    println!("{}", table::modal_table(&r));
+    outln!("{}", table::modal_table(&r));
     let speeds = units::linspace(0.0, units::rpm_to_rad_s(6000.0), 61);
     let opts = CampbellOptions {
         n_modes: 6,
         ..Default::default()
     };
     let c = analysis::campbell(&sys, &speeds, &opts)?;
-    println!("{}", table::campbell_table(&c));
+    outln!("{}", table::campbell_table(&c));
     out_dir(out)?;
     write_modal_files(out, &r, &sys)?;
     write_campbell_files(out, &c, &opts.orders)?;
-    println!(
+    outln!(
         "Campbell diagram, mode shapes and CSV files written to {}",
         out.display()
     );
@@ -51,7 +51,7 @@ pub fn example(name: &str, output: Option<&Path>) -> Result<()> {
         Some(p) => {
             std::fs::write(p, text).with_context(|| format!("{}: cannot write", p.display()))?
         }
-        None => print!("{text}"),
+        None => out!("{text}"),
     }
     Ok(())
 }
@@ -75,9 +75,9 @@ pub fn check(path: &Path, json: bool) -> Result<()> {
         if json {
             return print_json(&summary);
         }
-        println!("{}: valid", path.display());
+        outln!("{}: valid", path.display());
         for (k, v) in summary.as_object().into_iter().flatten() {
-            println!("  {k:20} {v}");
+            outln!("  {k:20} {v}");
         }
         return Ok(());
     }
@@ -97,9 +97,9 @@ pub fn check(path: &Path, json: bool) -> Result<()> {
     if json {
         return print_json(&summary);
     }
-    println!("{}: valid", path.display());
+    outln!("{}: valid", path.display());
     for (k, v) in summary.as_object().into_iter().flatten() {
-        println!("  {k:16} {v}");
+        outln!("  {k:16} {v}");
     }
     Ok(())
 }
@@ -146,7 +146,7 @@ pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result
     if out.json {
         print_json(&r)?;
     } else {
-        print!("{}", table::modal_table(&r));
+        out!("{}", table::modal_table(&r));
     }
     if let Some(dir) = &out.out {
         out_dir(dir)?;
@@ -182,7 +182,7 @@ pub fn campbell(
     if out.json {
         print_json(&c)?;
     } else {
-        print!("{}", table::campbell_table(&c));
+        out!("{}", table::campbell_table(&c));
     }
     if let Some(dir) = &out.out {
         out_dir(dir)?;
@@ -217,7 +217,7 @@ pub fn ucs(path: &Path, stiffness: &str, modes: usize, out: &OutputArgs) -> Resu
     if out.json {
         print_json(&u)?;
     } else {
-        print!("{}", table::ucs_table(&u));
+        out!("{}", table::ucs_table(&u));
     }
     if let Some(dir) = &out.out {
         out_dir(dir)?;

@@ -26,9 +26,23 @@ pub fn write(dir: &Path, name: &str, text: &str) -> Result<()> {
     std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))
 }
 
+/// Writes `text` to standard output; a closed pipe (output piped into `head`) ends the
+/// program quietly with success, any other write error with a message and failure.
+pub fn emit(text: &str) {
+    use std::io::Write;
+    let mut o = std::io::stdout().lock();
+    if let Err(e) = o.write_all(text.as_bytes()).and_then(|_| o.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to standard output: {e}");
+        std::process::exit(1);
+    }
+}
+
 /// Prints pretty JSON on stdout.
 pub fn print_json(v: &impl serde::Serialize) -> Result<()> {
-    println!("{}", serde_json::to_string_pretty(v)?);
+    outln!("{}", serde_json::to_string_pretty(v)?);
     Ok(())
 }
 

@@ -1,5 +1,22 @@
 //! `rotordyn`: command line over the rotordyn library.
 
+/// `print!` through [`io::emit`] (no panic when stdout is a closed pipe).
+macro_rules! out {
+    ($($t:tt)*) => {
+        $crate::io::emit(&format!($($t)*))
+    };
+}
+
+/// `println!` through [`io::emit`].
+macro_rules! outln {
+    () => {
+        $crate::io::emit("\n")
+    };
+    ($($t:tt)*) => {
+        $crate::io::emit(&format!("{}\n", format_args!($($t)*)))
+    };
+}
+
 mod cmd_blade;
 mod cmd_bladed;
 mod cmd_stability;

@@ -366,3 +366,32 @@ fn demo_and_example() {
     assert_eq!(std::fs::read_to_string(&g).unwrap(), text);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn output_into_a_closed_pipe_ends_quietly() {
+    // `rotordyn … | head -1`: once the reader has gone, writing must not panic (the default
+    // of print!). A 3001-speed unbalance sweep prints megabytes of JSON, far more than a
+    // pipe buffer, so the write meets the closed pipe.
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        .args([
+            "unbalance",
+            &common::model(),
+            "--unbalance",
+            "2:1e-4:0",
+            "--speeds",
+            "0:6000:3001",
+            "--probe",
+            "2",
+            "--json",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("cannot start rotordyn");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(out.status.success(), "{:?}: {err}", out.status);
+}
