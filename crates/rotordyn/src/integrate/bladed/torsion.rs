@@ -30,7 +30,11 @@ pub(super) fn check_torsion_restrained(sys: &BladedSystem, speed: &SpeedProfile)
         return Err(Error::invalid(
             "transient",
             "speed",
-            format!("{from} → {to} rad/s"),
+            format!(
+                "{from} → {to} rad/s ({:.1} → {:.1} rpm)",
+                crate::units::rad_s_to_rpm(from),
+                crate::units::rad_s_to_rpm(to)
+            ),
             "a varying speed loads the torsion coordinates with −J Ω̇, and nothing restrains \
              this rotor's twist (it would drift); add a [[drive]] (the motor coupling) or \
              switch torsion off",

@@ -64,7 +64,13 @@ fn check(torsion: bool, restrained: bool, speed: &SpeedProfile) -> Result<()> {
             Err(Error::invalid(
                 "transient",
                 "speed",
-                format!("{} → {} rad/s", short(from), short(to)),
+                format!(
+                    "{} → {} rad/s ({:.1} → {:.1} rpm)",
+                    short(from),
+                    short(to),
+                    crate::units::rad_s_to_rpm(from),
+                    crate::units::rad_s_to_rpm(to)
+                ),
                 "a varying speed applies the inertial torque −J Ω̇ to the torsion DOFs, and \
                  this rotor is free in torsion (its twist would drift, φ̈ = −Ω̇); add a \
                  [[drive]] (the motor coupling) on a shaft node, or switch torsion off \
