@@ -280,6 +280,9 @@ pub fn run(a: &TransientArgs) -> Result<()> {
         nodes: a.nodes.clone(),
     };
     let run = simulate(&model, &opts)?;
+    for w in &run.warnings {
+        eprintln!("warning: {w}");
+    }
     let post = summarize(
         &run,
         &PostOptions {

@@ -110,7 +110,8 @@ enum Command {
     Static(cmd_static::StaticArgs),
     /// Level I stability: log decrement of the first forward mode against cross-coupling.
     Stability(cmd_stability::StabilityArgs),
-    /// Time integration at constant speed or over a run-up: orbits, spectra, Poincaré, waterfall.
+    /// Time integration at constant speed or over a run-up: orbits, spectra, Poincaré,
+    /// waterfall and tracked 1× response.
     Transient(cmd_transient::TransientArgs),
     #[command(flatten)]
     Forced(cmd_unbalance::Forced),

@@ -337,3 +337,47 @@ fn bad_arguments_fail_cleanly() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_friction_torque_on_a_free_twist_is_warned_about() {
+    // A rub with Coulomb friction on node 2 (its torque acts on rz by default) of a rotor with
+    // torsion and no drive: the run goes on but says, on stderr and in the JSON, that the
+    // rotor's twist is free; with a [[drive]] there is no warning.
+    let dir = temp_dir("free-twist");
+    let m = damped_model(&dir);
+    let rub = "\n[[rub]]\nnode = 2\nclearance = 1e-6\nstiffness = 1e7\nfriction = 0.2\n\
+               radius = 0.025\n";
+    std::fs::write(&m, std::fs::read_to_string(&m).unwrap() + rub).unwrap();
+    let args = [
+        "transient",
+        &m,
+        "--speed",
+        "3000",
+        "--revs",
+        "5",
+        "--unbalance",
+        "2:1e-4:0",
+        "--json",
+    ];
+    let out = run(&args);
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("warning:") && err.contains("[[drive]]"),
+        "{err}"
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let w = v["warnings"].as_array().unwrap();
+    assert!(
+        w.len() == 1 && w[0].as_str().unwrap().contains("rub 0"),
+        "{w:?}"
+    );
+    let drive = "\n[[drive]]\nnode = 0\nstiffness = 1e5\n";
+    std::fs::write(&m, std::fs::read_to_string(&m).unwrap() + drive).unwrap();
+    let out = run(&args);
+    assert!(out.status.success());
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["warnings"].as_array().unwrap().is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}

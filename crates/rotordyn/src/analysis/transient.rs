@@ -117,6 +117,29 @@ pub struct TransientRun {
     pub nonlinear: Vec<String>,
     /// Wall-clock time of the integration, s.
     pub elapsed_s: f64,
+    /// Conditions of the model that make the results questionable (e.g. a free twist).
+    pub warnings: Vec<String>,
+}
+
+/// Warnings for nonlinear elements `nl` that put a torque on the torsion DOFs of `sys` when
+/// no `[[drive]]` holds them: the twist is then free, the torque brakes (or drives) the
+/// rotor, and it no longer turns at the imposed speed.
+pub fn free_twist_warnings(sys: &RotorSystem, nl: &[Box<dyn NonlinearElement>]) -> Vec<String> {
+    if !sys.drives().is_empty() {
+        return vec![];
+    }
+    let torsion = sys.torsion_dofs();
+    nl.iter()
+        .filter(|e| e.dofs().iter().any(|d| torsion.contains(d)))
+        .map(|e| {
+            format!(
+                "nonlinear element '{}' puts a torque on the torsion DOFs of a rotor that no \
+                 [[drive]] holds: its twist drifts and the rotor does not keep the imposed \
+                 speed; add a [[drive]] (the motor coupling) or switch the element's torsion off",
+                e.label()
+            )
+        })
+        .collect()
 }
 
 /// Uniform output times: `samples_per_rev` per revolution at the highest speed, ending at or
@@ -168,6 +191,7 @@ pub fn run_fe(
 ) -> Result<TransientRun> {
     let times = output_times(&opts.speed, opts.duration, opts.samples_per_rev)?;
     let labels: Vec<String> = nl.iter().map(|e| e.label().to_string()).collect();
+    let warnings = free_twist_warnings(sys, &nl);
     let fo = FeOptions {
         speed: opts.speed,
         unbalances: opts.unbalances.clone(),
@@ -214,7 +238,7 @@ pub fn run_fe(
         v0.clone()
     };
     finish(
-        &mut fe, &q0, &v0, times, record, channels, labels, opts, progress,
+        &mut fe, &q0, &v0, times, record, channels, labels, warnings, opts, progress,
     )
 }
 
@@ -244,6 +268,9 @@ pub fn run_bladed(
     }
     let times = output_times(&opts.speed, opts.duration, opts.samples_per_rev)?;
     let labels: Vec<String> = nl.iter().map(|e| e.label().to_string()).collect();
+    let warnings = fe
+        .map(|sys| free_twist_warnings(sys, &nl))
+        .unwrap_or_default();
     let mut record = vec![];
     let mut channels = vec![];
     match fe {
@@ -320,7 +347,7 @@ pub fn run_bladed(
     bt.add_harmonic_forces(&forces)?;
     let v0 = vec![0.0; bt.dim()];
     finish(
-        &mut bt, &q0, &v0, times, record, channels, labels, opts, progress,
+        &mut bt, &q0, &v0, times, record, channels, labels, warnings, opts, progress,
     )
 }
 
@@ -401,6 +428,7 @@ fn finish<S: SecondOrderSystem>(
     record: Vec<usize>,
     channels: Vec<Channel>,
     nonlinear: Vec<String>,
+    warnings: Vec<String>,
     opts: &TransientOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<TransientRun> {
@@ -416,6 +444,7 @@ fn finish<S: SecondOrderSystem>(
         n_dofs: sys.dim(),
         nonlinear,
         elapsed_s: start.elapsed().as_secs_f64(),
+        warnings,
     })
 }
 

@@ -57,6 +57,7 @@ pub fn transient_table(s: &TransientSummary) -> String {
         s.stats.evaluations,
         s.elapsed_s
     );
+
     let rows: Vec<Vec<String>> = s
         .channels
         .iter()

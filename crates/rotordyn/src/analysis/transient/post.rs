@@ -142,6 +142,8 @@ pub struct TransientSummary {
     pub elapsed_s: f64,
     /// One entry per recorded orbit.
     pub channels: Vec<ChannelSummary>,
+    /// Conditions of the model that make the results questionable.
+    pub warnings: Vec<String>,
 }
 
 /// Spectra and once-per-revolution samples of one orbit (for plots and files).
@@ -225,6 +227,7 @@ pub fn summarize(run: &TransientRun, opts: &PostOptions) -> Result<TransientPost
             stats: r.stats,
             elapsed_s: run.elapsed_s,
             channels,
+            warnings: run.warnings.clone(),
         },
         steady_start: s0,
         steady_end: s1,
