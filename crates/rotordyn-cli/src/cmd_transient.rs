@@ -207,22 +207,9 @@ fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
 }
 
 /// A progress bar over the simulated time on a terminal (hidden otherwise).
-fn bar() -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(1000);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {percent}% of the run {eta}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b
-    } else {
-        indicatif::ProgressBar::hidden()
-    }
-}
-
 fn simulate(model: &Model, opts: &TransientOptions) -> Result<TransientRun> {
-    let bar = bar();
+    // Progress in thousandths of the run.
+    let bar = crate::io::bar(1000, "{bar:40} {percent}% of the run {eta}");
     let mut tick = |f: f64| bar.set_position((1000.0 * f).round() as u64);
     let run = if let Some(l) = model.lumped.as_ref().filter(|_| model.shaft.is_empty()) {
         let bsys = BladedSystem::from_lumped(l)?;

@@ -46,15 +46,24 @@ pub fn print_json(v: &impl serde::Serialize) -> Result<()> {
     Ok(())
 }
 
-/// A progress bar over `len` speeds on a terminal, hidden otherwise or for short runs.
-pub fn progress(len: u64) -> indicatif::ProgressBar {
-    if len >= 20 && std::io::stderr().is_terminal() {
+/// A progress bar of `len` steps drawn with `template` on a terminal, hidden otherwise.
+pub fn bar(len: u64, template: &str) -> indicatif::ProgressBar {
+    if std::io::stderr().is_terminal() {
         let bar = indicatif::ProgressBar::new(len);
         bar.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} speeds {eta}")
+            indicatif::ProgressStyle::with_template(template)
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
+
+/// A progress bar over `len` speeds on a terminal, hidden otherwise or for short runs.
+pub fn progress(len: u64) -> indicatif::ProgressBar {
+    if len >= 20 {
+        bar(len, "{bar:40} {pos}/{len} speeds {eta}")
     } else {
         indicatif::ProgressBar::hidden()
     }
