@@ -2,7 +2,6 @@
 //! rows on disks): coupled rotor–blade modes by Coleman coordinates or Floquet theory.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use anyhow::Result;
 use rotordyn::analysis::bladed_campbell::{
@@ -13,8 +12,7 @@ use rotordyn::analysis::bladed_modal::{
 };
 use rotordyn::analysis::ModeKind;
 use rotordyn::assembly::bladed::BladedSystem;
-use rotordyn::assembly::RotorSystem;
-use rotordyn::model::Model;
+use rotordyn::assembly::Rotor;
 use rotordyn::output::bladed_plots::{bladed_mode_svg, RotorView};
 use rotordyn::output::svg::{palette, Chart, Marker, Series, Stroke, Style};
 use rotordyn::output::table;
@@ -23,44 +21,19 @@ use rotordyn::units;
 use crate::io::{out_dir, print_json, progress, write};
 use crate::OutputArgs;
 
+/// The bladed system of `rotor` at `speed` (callers check that the rotor is bladed).
+fn bladed_at(rotor: &Rotor, speed: f64) -> rotordyn::error::Result<BladedSystem> {
+    rotor
+        .bladed_at(speed)?
+        .ok_or_else(|| rotordyn::error::Error::Argument("the rotor has no blades".into()))
+}
+
 const HZ: f64 = 1.0 / (2.0 * std::f64::consts::PI);
 
-/// The model has blades (a lumped model or blade rows on disks).
-pub fn is_bladed(path: &Path) -> Result<bool> {
-    let model = Model::from_file(path)?;
-    Ok(model.lumped.is_some() || !model.blades.is_empty())
-}
-
-/// Builds the bladed system at a speed (FE bearings depend on speed).
-enum Source {
-    Lumped(BladedSystem),
-    Fe(Box<Model>, Box<RotorSystem>),
-}
-
-impl Source {
-    fn load(path: &Path) -> Result<Source> {
-        let model = Model::from_file(path)?;
-        Ok(match &model.lumped {
-            Some(l) => Source::Lumped(BladedSystem::from_lumped(l)?),
-            None => {
-                let sys = RotorSystem::assemble(&model)?;
-                Source::Fe(Box::new(model), Box::new(sys))
-            }
-        })
-    }
-    fn at(&self, speed: f64) -> rotordyn::error::Result<BladedSystem> {
-        match self {
-            Source::Lumped(s) => Ok(s.clone()),
-            Source::Fe(m, s) => BladedSystem::from_model(m, s, speed),
-        }
-    }
-}
-
 /// `rotordyn modal` on a bladed model.
-pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result<()> {
-    let src = Source::load(path)?;
+pub fn modal(rotor: &Rotor, speed: &str, modes: usize, out: &OutputArgs) -> Result<()> {
     let w = units::parse_speed(speed)?;
-    let sys = src.at(w)?;
+    let sys = bladed_at(rotor, w)?;
     let r = bladed_modal(
         &sys,
         w,
@@ -77,9 +50,9 @@ pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result
     if let Some(dir) = &out.out {
         out_dir(dir)?;
         write(dir, "modes.csv", &modal_csv(&r))?;
-        let view = match &src {
-            Source::Fe(_, rotor) => RotorView::Fe(&rotor.dofs),
-            Source::Lumped(_) => RotorView::Named,
+        let view = match rotor.fe() {
+            Some(fe) => RotorView::Fe(&fe.dofs),
+            None => RotorView::Named,
         };
         for (i, m) in r
             .modes
@@ -105,13 +78,12 @@ pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result
 
 /// `rotordyn campbell` on a bladed model.
 pub fn campbell(
-    path: &Path,
+    rotor: &Rotor,
     speeds: &str,
     modes: usize,
     orders: &[f64],
     out: &OutputArgs,
 ) -> Result<()> {
-    let src = Source::load(path)?;
     let speeds = units::parse_speed_range(speeds)?;
     if let Some(o) = orders.iter().find(|o| !(o.is_finite() && **o > 0.0)) {
         anyhow::bail!("--orders: {o} is not a positive number");
@@ -122,7 +94,7 @@ pub fn campbell(
         ..Default::default()
     };
     let bar = progress(speeds.len() as u64);
-    let c = bladed_campbell_with(&|s| src.at(s), &speeds, &opts, &|| bar.inc(1))?;
+    let c = bladed_campbell_with(&|s| bladed_at(rotor, s), &speeds, &opts, &|| bar.inc(1))?;
     bar.finish_and_clear();
     if out.json {
         print_json(&c)?;

@@ -8,7 +8,6 @@ use rotordyn::analysis::stability::{
     anticipated_cross_coupling, stability, stability_table, StabilityOptions, StabilityResult,
     Stage,
 };
-use rotordyn::model::Model;
 use rotordyn::output::svg::{palette, Chart, Marker, Series, Stroke, Style};
 use rotordyn::units;
 
@@ -74,7 +73,9 @@ fn parse_stage(text: &str) -> Result<Stage> {
 
 /// Runs the stability sweep and prints or writes its results.
 pub fn run(a: &StabilityArgs) -> Result<()> {
-    let model = Model::from_file(&a.model)?;
+    let rotor = crate::io::load(&a.model)?;
+    crate::io::fe_system(&rotor, "stability")?;
+    let model = rotor.model();
     let speed = units::parse_speed(&a.speed)?;
     if !(a.q_max.is_finite() && a.q_max > 0.0) {
         bail!(
@@ -110,7 +111,7 @@ pub fn run(a: &StabilityArgs) -> Result<()> {
         q_values: units::linspace(0.0, a.q_max, a.count),
         q_anticipated,
     };
-    let r = stability(&model, &opts)?;
+    let r = stability(model, &opts)?;
     if a.output.json {
         outln!("{}", serde_json::to_string_pretty(&r)?);
     } else {

@@ -6,8 +6,7 @@ use anyhow::{bail, Context, Result};
 use rotordyn::analysis::static_load::{
     static_analysis, StaticLoad, StaticOptions, StaticResult, STANDARD_GRAVITY,
 };
-use rotordyn::assembly::RotorSystem;
-use rotordyn::model::{BearingKind, Model};
+use rotordyn::model::BearingKind;
 use rotordyn::output::svg::{palette, Chart, Marker, Series, Stroke, Style};
 use rotordyn::output::table::{fixed, render};
 use rotordyn::units;
@@ -82,8 +81,9 @@ fn gravity(a: &StaticArgs) -> Result<[f64; 2]> {
 
 /// Runs the static analysis and prints or writes its results.
 pub fn run(a: &StaticArgs) -> Result<()> {
-    let model = Model::from_file(&a.model)?;
-    let sys = RotorSystem::assemble(&model)?;
+    let rotor = crate::io::load(&a.model)?;
+    let sys = crate::io::fe_system(&rotor, "static")?;
+    let model = rotor.model();
     let opts = StaticOptions {
         gravity: gravity(a)?,
         loads: a
@@ -93,7 +93,7 @@ pub fn run(a: &StaticArgs) -> Result<()> {
             .collect::<Result<_>>()?,
         speed: units::parse_speed(&a.speed)?,
     };
-    let r = static_analysis(&model, &sys, &opts)?;
+    let r = static_analysis(model, sys, &opts)?;
     if a.output.json {
         outln!("{}", serde_json::to_string_pretty(&r)?);
     } else {

@@ -5,15 +5,10 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::transient::{
-    run_bladed, run_fe, summarize, Method, PostOptions, TransientOptions, TransientRun,
+    self, summarize, Method, PostOptions, TransientOptions, TransientRun,
 };
-use rotordyn::assembly::bladed::BladedSystem;
-use rotordyn::assembly::nonlinear_build::{
-    build_lumped_nonlinear, build_model_blade_rubs, build_nonlinear,
-};
-use rotordyn::assembly::RotorSystem;
+use rotordyn::assembly::Rotor;
 use rotordyn::integrate::{DopriOptions, HhtOptions, SdirkOptions, SpeedProfile};
-use rotordyn::model::Model;
 use rotordyn::output::transient_out;
 use rotordyn::units;
 
@@ -206,26 +201,12 @@ fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
     }
 }
 
-/// A progress bar over the simulated time on a terminal (hidden otherwise).
-fn simulate(model: &Model, opts: &TransientOptions) -> Result<TransientRun> {
+/// Runs `rotor` with a progress bar over the simulated time on a terminal (hidden otherwise).
+fn simulate(rotor: &Rotor, opts: &TransientOptions) -> Result<TransientRun> {
     // Progress in thousandths of the run.
     let bar = crate::io::bar(1000, "{bar:40} {percent}% of the run {eta}");
     let mut tick = |f: f64| bar.set_position((1000.0 * f).round() as u64);
-    let run = if let Some(l) = model.lumped.as_ref().filter(|_| model.shaft.is_empty()) {
-        let bsys = BladedSystem::from_lumped(l)?;
-        let nl = build_lumped_nonlinear(model, &bsys)?;
-        run_bladed(bsys, None, nl, opts, &mut tick)?
-    } else {
-        let sys = RotorSystem::assemble(model)?;
-        let mut nl = build_nonlinear(model, &sys)?;
-        if model.blades.is_empty() {
-            run_fe(&sys, nl, opts, &mut tick)?
-        } else {
-            let bsys = BladedSystem::from_model(model, &sys, opts.speed.speed(0.0))?;
-            nl.extend(build_model_blade_rubs(model, &bsys)?);
-            run_bladed(bsys, Some(&sys), nl, opts, &mut tick)?
-        }
-    };
+    let run = transient::run(rotor, opts, &mut tick)?;
     bar.finish_and_clear();
     Ok(run)
 }
@@ -233,12 +214,8 @@ fn simulate(model: &Model, opts: &TransientOptions) -> Result<TransientRun> {
 /// Runs the subcommand.
 pub fn run(a: &TransientArgs) -> Result<()> {
     let (speed, duration) = profile(a)?;
-    let model = Model::from_file(&a.model)?;
-    let method = method(
-        a,
-        duration,
-        model.lumped.is_some() || !model.blades.is_empty(),
-    )?;
+    let rotor = crate::io::load(&a.model)?;
+    let method = method(a, duration, rotor.is_bladed())?;
     let unbalances = a
         .unbalances
         .iter()
@@ -266,7 +243,7 @@ pub fn run(a: &TransientArgs) -> Result<()> {
         gravity: a.gravity,
         nodes: a.nodes.clone(),
     };
-    let run = simulate(&model, &opts)?;
+    let run = simulate(&rotor, &opts)?;
     for w in &run.warnings {
         eprintln!("warning: {w}");
     }

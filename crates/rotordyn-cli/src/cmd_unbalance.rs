@@ -4,17 +4,12 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::unbalance::{self, FrfKind, Probe, Unbalance, UnbalanceOptions};
-use rotordyn::assembly::RotorSystem;
 use rotordyn::output::forced;
 use rotordyn::units;
 
 use crate::io::{out_dir, progress, write};
 use crate::parse::{node, number, parse_node_dof, parse_unbalance};
 use crate::OutputArgs;
-
-fn load(path: &Path) -> Result<RotorSystem> {
-    Ok(crate::io::load(path)?.1)
-}
 
 /// Forced-response subcommands.
 #[derive(clap::Subcommand)]
@@ -222,7 +217,8 @@ fn run_unbalance(
         .map(units::parse_speed)
         .transpose()
         .context("--shape-speed")?;
-    let sys = load(path)?;
+    let rotor = crate::io::load(path)?;
+    let sys = crate::io::fe_system(&rotor, "unbalance")?;
     let opts = UnbalanceOptions {
         unbalances,
         speeds,
@@ -313,7 +309,8 @@ fn run_frf(
     let output = parse_node_dof(output, "--output")?;
     let speed = units::parse_speed(speed).context("--speed")?;
     let freqs = units::parse_speed_range(frequencies).context("--frequencies")?;
-    let sys = load(path)?;
+    let rotor = crate::io::load(path)?;
+    let sys = crate::io::fe_system(&rotor, "frf")?;
     let h = unbalance::frf(&sys, speed, input, output, &freqs, kind)?;
     if out.json {
         outln!("{}", serde_json::to_string_pretty(&h)?);

@@ -5,7 +5,7 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::{self, CampbellOptions, ModalOptions, UcsOptions};
 use rotordyn::assembly::RotorSystem;
-use rotordyn::model::{examples, Model};
+use rotordyn::model::examples;
 use rotordyn::output::{csv_out, plots, table};
 use rotordyn::units;
 
@@ -58,48 +58,14 @@ pub fn example(name: &str, output: Option<&Path>) -> Result<()> {
 
 /// Validates a model and prints its summary.
 pub fn check(path: &Path, json: bool) -> Result<()> {
-    let model = Model::from_file(path)?;
-    if let Some(l) = model.lumped.as_ref().filter(|_| model.shaft.is_empty()) {
-        let bsys = rotordyn::assembly::bladed::BladedSystem::from_lumped(l)?;
-        let nl = rotordyn::assembly::nonlinear_build::build_lumped_nonlinear(&model, &bsys)?;
-        let summary = serde_json::json!({
-            "name": model.name,
-            "form": "lumped blade-rotor-bearing model",
-            "rotor_coordinates": bsys.n_rotor(),
-            "blades": bsys.stages.iter().map(|s| s.blades.len()).sum::<usize>(),
-            "dofs": bsys.n(),
-            "nonlinear_elements": nl.iter().map(|e| e.label().to_string()).collect::<Vec<_>>(),
-            "total_mass_kg": l.m1 + l.m2 + l.m3
-                + bsys.stages.iter().flat_map(|s| &s.blades).map(|b| b.mass).sum::<f64>(),
-        });
-        if json {
-            return print_json(&summary);
-        }
-        outln!("{}: valid", path.display());
-        for (k, v) in summary.as_object().into_iter().flatten() {
-            outln!("  {k:20} {v}");
-        }
-        return Ok(());
-    }
-    let (model, sys) = load(path)?;
-    let summary = serde_json::json!({
-        "name": model.name,
-        "shaft_elements": model.shaft.len(),
-        "shaft_nodes": model.n_shaft_nodes(),
-        "support_nodes": model.support_nodes(),
-        "disks": model.disks.len(),
-        "point_masses": model.point_masses.len(),
-        "bearings": model.bearings.len(),
-        "dofs": sys.n(),
-        "length_m": model.node_positions().last().copied().unwrap_or(0.0),
-        "total_mass_kg": model.total_mass(),
-    });
+    let rotor = load(path)?;
+    let summary = serde_json::to_value(rotor.summary()?)?;
     if json {
         return print_json(&summary);
     }
     outln!("{}: valid", path.display());
     for (k, v) in summary.as_object().into_iter().flatten() {
-        outln!("  {k:16} {v}");
+        outln!("  {k:20} {v}");
     }
     Ok(())
 }
@@ -131,10 +97,11 @@ fn write_campbell_files(dir: &Path, c: &analysis::CampbellResult, orders: &[f64]
 
 /// Modal analysis at one speed.
 pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result<()> {
-    if crate::cmd_bladed::is_bladed(path)? {
-        return crate::cmd_bladed::modal(path, speed, modes, out);
+    let rotor = load(path)?;
+    if rotor.is_bladed() {
+        return crate::cmd_bladed::modal(&rotor, speed, modes, out);
     }
-    let (_, sys) = load(path)?;
+    let sys = rotor.fe_for("modal")?;
     let w = units::parse_speed(speed)?;
     let r = analysis::modal(
         &sys,
@@ -163,10 +130,11 @@ pub fn campbell(
     orders: &[f64],
     out: &OutputArgs,
 ) -> Result<()> {
-    if crate::cmd_bladed::is_bladed(path)? {
-        return crate::cmd_bladed::campbell(path, speeds, modes, orders, out);
+    let rotor = load(path)?;
+    if rotor.is_bladed() {
+        return crate::cmd_bladed::campbell(&rotor, speeds, modes, orders, out);
     }
-    let (_, sys) = load(path)?;
+    let sys = rotor.fe_for("campbell")?;
     let speeds = units::parse_speed_range(speeds)?;
     if let Some(o) = orders.iter().find(|o| !(o.is_finite() && **o > 0.0)) {
         bail!("--orders: {o} is not a positive number");
@@ -193,7 +161,8 @@ pub fn campbell(
 
 /// Undamped critical speed map.
 pub fn ucs(path: &Path, stiffness: &str, modes: usize, out: &OutputArgs) -> Result<()> {
-    let (_, sys) = load(path)?;
+    let rotor = load(path)?;
+    let sys = crate::io::fe_system(&rotor, "ucs")?;
     let parts: Vec<&str> = stiffness.split(':').collect();
     let parsed: Option<(f64, f64, usize)> = match parts.as_slice() {
         [a, b, n] => a

@@ -4,14 +4,21 @@ use std::io::IsTerminal;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use rotordyn::assembly::RotorSystem;
-use rotordyn::model::Model;
+use rotordyn::assembly::{Rotor, RotorSystem};
 
-/// Reads, validates and assembles a model file.
-pub fn load(path: &Path) -> Result<(Model, RotorSystem)> {
-    let model = Model::from_file(path)?;
-    let sys = RotorSystem::assemble(&model)?;
-    Ok((model, sys))
+/// Reads, validates and assembles a model file in the form it describes.
+pub fn load(path: &Path) -> Result<Rotor> {
+    Ok(Rotor::from_file(path)?)
+}
+
+/// The finite-element system of `rotor` for an analysis only finite-element rotors have;
+/// what the analysis leaves out of the rotor is said on stderr.
+pub fn fe_system<'a>(rotor: &'a Rotor, analysis: &str) -> Result<&'a RotorSystem> {
+    let sys = rotor.fe_for(analysis)?;
+    for w in rotor.fe_only_warnings(analysis) {
+        eprintln!("warning: {w}");
+    }
+    Ok(sys)
 }
 
 /// Creates an output directory (and its parents).

@@ -181,8 +181,11 @@ fn a_zero_frequency_harmonic_force_is_the_same_static_load_on_every_path() {
     // A harmonic force of 20 Hz: the response is that of the linear system, so a run with
     // force 2F moves station 2 twice as far from the unforced run as one with F (to the
     // integrators' tolerance, 1e-6 relative).
-    use rotordyn::analysis::transient::{run_bladed, Method, TransientOptions};
+    use rotordyn::analysis::transient::{run_with, Method, TransientOptions};
+    use rotordyn::assembly::Rotor;
     use rotordyn::integrate::{HarmonicForce, SdirkOptions};
+    // The lumped rotor without its nonlinear elements (run_with an empty list).
+    let lumped_rotor = Rotor::assemble(&examples::brsb()).unwrap();
     let run = |amp: f64| {
         let opts = TransientOptions {
             speed: SpeedProfile::Constant(800.0),
@@ -201,8 +204,7 @@ fn a_zero_frequency_harmonic_force_is_the_same_static_load_on_every_path() {
             }],
             ..Default::default()
         };
-        let sys = BladedSystem::from_lumped(&lumped).unwrap();
-        let r = run_bladed(sys, None, vec![], &opts, &mut |_| {}).unwrap();
+        let r = run_with(&lumped_rotor, vec![], &opts, &mut |_| {}).unwrap();
         r.result.q_column(3)
     };
     let (y0, y1, y2) = (run(0.0), run(100.0), run(200.0));
@@ -215,7 +217,6 @@ fn a_zero_frequency_harmonic_force_is_the_same_static_load_on_every_path() {
     );
     assert!(gap < 1e-6, "superposition gap {gap:e}");
     // A DOF the lumped model does not have is an error naming it.
-    let sys = BladedSystem::from_lumped(&lumped).unwrap();
     let bad = TransientOptions {
         speed: SpeedProfile::Constant(800.0),
         duration: 0.01,
@@ -228,6 +229,6 @@ fn a_zero_frequency_harmonic_force_is_the_same_static_load_on_every_path() {
         }],
         ..Default::default()
     };
-    let e = run_bladed(sys, None, vec![], &bad, &mut |_| {}).unwrap_err();
+    let e = run_with(&lumped_rotor, vec![], &bad, &mut |_| {}).unwrap_err();
     assert!(e.to_string().contains("node 3 rz"), "{e}");
 }

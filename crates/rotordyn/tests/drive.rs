@@ -5,9 +5,9 @@
 //! the errors on bad input and on a run-up of a rotor that is free in torsion.
 
 use rotordyn::analysis::modal::{modal, ModalOptions, ModeKind};
-use rotordyn::analysis::transient::{run_bladed, run_fe, Method, TransientOptions};
+use rotordyn::analysis::transient::{run_with, Method, TransientOptions};
 use rotordyn::assembly::bladed::BladedSystem;
-use rotordyn::assembly::{Dof, RotorSystem};
+use rotordyn::assembly::{Dof, Rotor, RotorSystem};
 use rotordyn::integrate::bladed::BladedTransient;
 use rotordyn::integrate::{
     hht, required_dofs, CraigBampton, FeOptions, FeTransient, HhtOptions, OutputSpec,
@@ -372,12 +372,10 @@ fn a_run_up_of_a_rotor_free_in_torsion_is_refused() {
         method: Method::Hht(hht_opts()),
         ..Default::default()
     };
-    let e = run_fe(&sys, vec![], &t, &mut |_| {}).unwrap_err();
+    let e = run_with(&Rotor::assemble(&m).unwrap(), vec![], &t, &mut |_| {}).unwrap_err();
     assert!(e.to_string().contains("[[drive]]"), "{e}");
     let mb = model(&rotor(true, BLADES));
-    let sb = RotorSystem::assemble(&mb).unwrap();
-    let bsys = BladedSystem::from_model(&mb, &sb, 0.0).unwrap();
-    let e = run_bladed(bsys, Some(&sb), vec![], &t, &mut |_| {}).unwrap_err();
+    let e = run_with(&Rotor::assemble(&mb).unwrap(), vec![], &t, &mut |_| {}).unwrap_err();
     assert!(e.to_string().contains("[[drive]]"), "{e}");
     // At constant speed, or with torsion off, no drive is needed.
     let constant = FeOptions {

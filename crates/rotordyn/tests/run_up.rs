@@ -3,10 +3,10 @@
 //! peak lags the sweep (above the critical speed on a run-up, below on a coast-down).
 
 use rotordyn::analysis::transient::{
-    run_fe, summarize, Method, PostOptions, TransientOptions, TransientPost,
+    run_with, summarize, Method, PostOptions, TransientOptions, TransientPost,
 };
 use rotordyn::analysis::unbalance::{unbalance_response, Probe, Unbalance, UnbalanceOptions};
-use rotordyn::assembly::RotorSystem;
+use rotordyn::assembly::{Rotor, RotorSystem};
 use rotordyn::integrate::{SdirkOptions, SpeedProfile};
 use rotordyn::model::Model;
 use rotordyn::units::{rad_s_to_rpm, rpm_to_rad_s};
@@ -48,7 +48,11 @@ fn sweep(sys: &RotorSystem, from: f64, to: f64, secs: f64) -> TransientPost {
         nodes: vec![4],
         ..Default::default()
     };
-    let run = run_fe(sys, vec![], &opts, &mut |_| {}).unwrap();
+    let rotor = Rotor::Fe {
+        model: Box::new(rotor().0),
+        sys: sys.clone(),
+    };
+    let run = run_with(&rotor, vec![], &opts, &mut |_| {}).unwrap();
     summarize(&run, &PostOptions::default()).unwrap()
 }
 

@@ -468,20 +468,20 @@ fn brsb_benchmark_error_follows_the_tolerance() {
 
 #[test]
 fn transient_analysis_runs_sdirk_on_the_lumped_model() {
-    use rotordyn::analysis::transient::{run_bladed, Method, TransientOptions};
+    use rotordyn::analysis::transient::{run_with, Method, TransientOptions};
     // The transient analysis with Method::Sdirk (`rotordyn transient --method sdirk`) on
     // the lumped BRSB example at 1000 rad/s, three revolutions, against DOPRI5: both at
     // tight tolerances, so the recorded orbits agree to far below their amplitude.
-    let lumped = examples::brsb().lumped.unwrap();
+    // The lumped rotor without its nonlinear elements (run_with an empty list).
+    let rotor = rotordyn::assembly::Rotor::assemble(&examples::brsb()).unwrap();
     let run = |method: Method| {
-        let sys = BladedSystem::from_lumped(&lumped).unwrap();
         let o = TransientOptions {
             speed: SpeedProfile::Constant(1000.0),
             duration: 3.0 * std::f64::consts::TAU / 1000.0,
             method,
             ..Default::default()
         };
-        run_bladed(sys, None, vec![], &o, &mut |_| {}).unwrap()
+        run_with(&rotor, vec![], &o, &mut |_| {}).unwrap()
     };
     let rs = run(Method::Sdirk(SdirkOptions {
         rtol: 1e-9,

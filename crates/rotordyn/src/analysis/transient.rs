@@ -15,15 +15,12 @@ pub use start::{gravity_load, gravity_sag};
 
 use std::time::Instant;
 
-use serde::Serialize;
-
 use crate::analysis::unbalance::Unbalance;
 use crate::assembly::bladed::{BladedSystem, Eccentricity};
-use crate::assembly::bladed_build::LUMPED_PHI;
-use crate::assembly::{Dof, RotorSystem};
+use crate::assembly::{Dof, Rotor, RotorSystem};
 use crate::elements::nonlinear::NonlinearElement;
 use crate::error::{Error, Result};
-use crate::integrate::bladed::{BladedTransient, LUMPED_PAIRS};
+use crate::integrate::bladed::BladedTransient;
 use crate::integrate::{
     dopri5, hht, sdirk, DopriOptions, FeOptions, FeTransient, HarmonicForce, HhtOptions,
     OutputSpec, SdirkOptions, SecondOrderSystem, SpeedProfile, Stats, TransientResult,
@@ -87,18 +84,7 @@ impl Default for TransientOptions {
     }
 }
 
-/// A recorded pair of lateral coordinates (one orbit).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Channel {
-    /// Name, e.g. `node 2`.
-    pub label: String,
-    /// Node of a finite-element rotor (station number 1–3 of a lumped model).
-    pub node: usize,
-    /// Column of x in the recorded result.
-    pub x: usize,
-    /// Column of y.
-    pub y: usize,
-}
+pub use crate::assembly::Channel;
 
 /// Time histories of one run.
 #[derive(Debug, Clone)]
@@ -181,9 +167,65 @@ pub fn output_times(
     Ok((0..=n).map(|k| k as f64 * h).collect())
 }
 
-/// Runs a finite-element rotor `sys` with its nonlinear elements `nl`; `progress` receives
-/// the fraction of the run done.
-pub fn run_fe(
+/// Runs `rotor` with the nonlinear elements of its model; `progress` receives the fraction
+/// of the run done.
+pub fn run(
+    rotor: &Rotor,
+    opts: &TransientOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<TransientRun> {
+    let bladed = rotor.bladed_at(opts.speed.speed(0.0))?;
+    let nl = rotor.nonlinear_elements(bladed.as_ref())?;
+    run_system(rotor, bladed, nl, opts, progress)
+}
+
+/// Runs `rotor` with the nonlinear elements `nl` instead of its model's (empty: the linear
+/// rotor); the elements act on the coordinates of the integrated system (see
+/// [`Rotor::nonlinear_elements`]).
+pub fn run_with(
+    rotor: &Rotor,
+    nl: Vec<Box<dyn NonlinearElement>>,
+    opts: &TransientOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<TransientRun> {
+    let bladed = rotor.bladed_at(opts.speed.speed(0.0))?;
+    run_system(rotor, bladed, nl, opts, progress)
+}
+
+fn run_system(
+    rotor: &Rotor,
+    bladed: Option<BladedSystem>,
+    nl: Vec<Box<dyn NonlinearElement>>,
+    opts: &TransientOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<TransientRun> {
+    match (rotor, bladed) {
+        (Rotor::Fe { sys, .. }, _) => fe_run(rotor, sys, nl, opts, progress),
+        (_, Some(b)) => bladed_run(rotor, b, nl, opts, progress),
+        (_, None) => Err(Error::Argument(
+            "transient: a bladed rotor without a bladed system".into(),
+        )),
+    }
+}
+
+/// The recorded nodes: asked for, else the unbalance nodes (finite-element rotors), else the
+/// rotor's default nodes.
+fn recorded_nodes(rotor: &Rotor, opts: &TransientOptions, unbalance_default: bool) -> Vec<usize> {
+    if !opts.nodes.is_empty() {
+        return opts.nodes.clone();
+    }
+    if unbalance_default {
+        let mut nodes: Vec<usize> = opts.unbalances.iter().map(|u| u.node).collect();
+        nodes.dedup();
+        if !nodes.is_empty() {
+            return nodes;
+        }
+    }
+    rotor.default_nodes()
+}
+
+fn fe_run(
+    rotor: &Rotor,
     sys: &RotorSystem,
     nl: Vec<Box<dyn NonlinearElement>>,
     opts: &TransientOptions,
@@ -201,31 +243,20 @@ pub fn run_fe(
         harmonics: opts.harmonics.clone(),
     };
     let mut fe = FeTransient::new(sys, &fo, nl)?;
-    let mut nodes = opts.nodes.clone();
-    if nodes.is_empty() {
-        nodes = opts.unbalances.iter().map(|u| u.node).collect();
-        nodes.dedup();
-    }
-    if nodes.is_empty() {
-        nodes = (0..sys.dofs.n_shaft_nodes()).collect();
-    }
     let mut record = vec![];
     let mut channels = vec![];
-    for &node in &nodes {
+    for node in recorded_nodes(rotor, opts, true) {
+        let channel = rotor
+            .channel(node, record.len())
+            .map_err(|e| Error::Argument(format!("transient: {e}")))?;
         match (fe.index_of(node, Dof::X), fe.index_of(node, Dof::Y)) {
             (Some(x), Some(y)) => {
-                channels.push(Channel {
-                    label: format!("node {node}"),
-                    node,
-                    x: record.len(),
-                    y: record.len() + 1,
-                });
+                channels.push(channel);
                 record.extend([x, y]);
             }
             _ => {
                 return Err(Error::Argument(format!(
-                    "transient: node {node} has no lateral (x, y) DOFs (the rotor has shaft nodes 0..{})",
-                    sys.dofs.n_shaft_nodes().saturating_sub(1)
+                    "transient: node {node} has no lateral (x, y) DOFs in the integrated system"
                 )))
             }
         }
@@ -242,16 +273,17 @@ pub fn run_fe(
     )
 }
 
-/// Runs a bladed system (the paper's lumped model or blade rows on a finite-element rotor);
-/// `nodes` of [`TransientOptions`] are lumped stations 1–3, or shaft nodes of `fe` when given.
-pub fn run_bladed(
+/// Runs a bladed system `bsys` of `rotor` (the paper's lumped model or blade rows on a
+/// finite-element rotor); recorded nodes are lumped stations 1–3 or shaft nodes.
+fn bladed_run(
+    rotor: &Rotor,
     bsys: BladedSystem,
-    fe: Option<&RotorSystem>,
     nl: Vec<Box<dyn NonlinearElement>>,
     opts: &TransientOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<TransientRun> {
     let mut bsys = bsys;
+    let fe = rotor.fe();
     match fe {
         None if !opts.unbalances.is_empty() => {
             return Err(Error::Argument(
@@ -273,55 +305,15 @@ pub fn run_bladed(
         .unwrap_or_default();
     let mut record = vec![];
     let mut channels = vec![];
-    match fe {
-        None => {
-            let nodes = if opts.nodes.is_empty() {
-                vec![1, 2, 3]
-            } else {
-                opts.nodes.clone()
-            };
-            for node in nodes {
-                let Some(&(x, y)) = node.checked_sub(1).and_then(|i| LUMPED_PAIRS.get(i)) else {
-                    return Err(Error::Argument(format!(
-                        "transient: station {node} does not exist; the lumped model has stations 1 (bearing 1), 2 (disk), 3 (bearing 3)"
-                    )));
-                };
-                let name = [
-                    "station 1 (bearing)",
-                    "station 2 (disk)",
-                    "station 3 (bearing)",
-                ];
-                channels.push(Channel {
-                    label: name[node - 1].into(),
-                    node,
-                    x: record.len(),
-                    y: record.len() + 1,
-                });
-                record.extend([x, y]);
-            }
-        }
-        Some(sys) => {
-            let nodes = if opts.nodes.is_empty() {
-                (0..sys.dofs.n_shaft_nodes()).collect()
-            } else {
-                opts.nodes.clone()
-            };
-            for node in nodes {
-                let (Some(x), Some(y)) = (sys.dofs.get(node, Dof::X), sys.dofs.get(node, Dof::Y))
-                else {
-                    return Err(Error::Argument(format!(
-                        "transient: node {node} has no lateral (x, y) DOFs"
-                    )));
-                };
-                channels.push(Channel {
-                    label: format!("node {node}"),
-                    node,
-                    x: record.len(),
-                    y: record.len() + 1,
-                });
-                record.extend([x, y]);
-            }
-        }
+    for node in recorded_nodes(rotor, opts, false) {
+        let channel = rotor
+            .channel(node, record.len())
+            .map_err(|e| Error::Argument(format!("transient: {e}")))?;
+        record.extend([
+            rotor.coordinate(node, Dof::X)?,
+            rotor.coordinate(node, Dof::Y)?,
+        ]);
+        channels.push(channel);
     }
     let mut q0 = vec![0.0; bsys.n()];
     match (fe, opts.gravity) {
@@ -342,7 +334,7 @@ pub fn run_bladed(
         }
         _ => {}
     }
-    let forces = bladed_harmonics(fe, &opts.harmonics)?;
+    let forces = bladed_harmonics(rotor, &opts.harmonics)?;
     let mut bt = BladedTransient::new(bsys, opts.speed, nl)?;
     bt.add_harmonic_forces(&forces)?;
     let v0 = vec![0.0; bt.dim()];
@@ -351,33 +343,20 @@ pub fn run_bladed(
     )
 }
 
-/// Harmonic forces on the rotor coordinates of a bladed system: shaft nodes of `fe`, or
-/// lumped stations 1–3 (x, y; rz at station 2, the disk) when `fe` is None.
+/// Harmonic forces on the rotor coordinates of a bladed system (shaft nodes, or lumped
+/// stations 1–3: x, y; rz at station 2, the disk).
 fn bladed_harmonics(
-    fe: Option<&RotorSystem>,
+    rotor: &Rotor,
     forces: &[HarmonicForce],
 ) -> Result<Vec<(usize, f64, f64, f64)>> {
     forces
         .iter()
         .map(|h| {
-            let index = match fe {
-                Some(sys) => sys.dofs.get(h.node, h.dof),
-                None => match (h.node, h.dof) {
-                    (1..=3, Dof::X) => Some(LUMPED_PAIRS[h.node - 1].0),
-                    (1..=3, Dof::Y) => Some(LUMPED_PAIRS[h.node - 1].1),
-                    (2, Dof::Rz) => Some(LUMPED_PHI),
-                    _ => None,
-                },
-            };
-            let i = index.ok_or_else(|| {
+            let i = rotor.coordinate(h.node, h.dof).map_err(|e| {
                 Error::Argument(format!(
-                    "transient: harmonic force on node {} {}: {}",
+                    "transient: harmonic force on node {} {}: {e}",
                     h.node,
-                    h.dof.name(),
-                    match fe {
-                        Some(_) => "the node has no such DOF (switched off or not a node)",
-                        None => "the lumped model takes x, y at stations 1, 2, 3 and rz at 2",
-                    }
+                    h.dof.name()
                 ))
             })?;
             Ok((i, h.amplitude, h.frequency_rad_s, h.phase_deg.to_radians()))

@@ -20,6 +20,14 @@ pub const LUMPED_X2: usize = 2;
 pub const LUMPED_Y2: usize = 3;
 /// Index of the disk torsion φ in the lumped coordinates.
 pub const LUMPED_PHI: usize = 4;
+/// The lateral (x, y) coordinate pairs of the lumped rotor D = {x1, y1, x2, y2, φ, x3, y3}.
+pub const LUMPED_PAIRS: [(usize, usize); 3] = [(0, 1), (2, 3), (5, 6)];
+/// Names of the lumped model's stations 1, 2, 3.
+pub const LUMPED_STATIONS: [&str; 3] = [
+    "station 1 (bearing)",
+    "station 2 (disk)",
+    "station 3 (bearing)",
+];
 
 /// Clamped blade matrices of every blade of `row` (computed once when the row is tuned).
 pub fn clamped_blades(row: &BladeRow) -> Result<Vec<ClampedBlade>> {

@@ -4,7 +4,9 @@ pub mod bladed;
 pub mod bladed_build;
 mod dofs;
 pub mod nonlinear_build;
+mod rotor;
 mod system;
 
 pub use dofs::{Dof, DofGroup, DofMap};
+pub use rotor::{Channel, Rotor, RotorSummary};
 pub use system::{RotorSystem, SystemMatrices};

@@ -37,8 +37,7 @@ use operator::ArrowProduct;
 use schur::{ArrowLu, Layout};
 use torsion::check_torsion_restrained;
 
-/// The lateral (x, y) coordinate pairs of the lumped rotor D = {x1, y1, x2, y2, φ, x3, y3}.
-pub const LUMPED_PAIRS: [(usize, usize); 3] = [(0, 1), (2, 3), (5, 6)];
+pub use crate::assembly::bladed_build::LUMPED_PAIRS;
 
 /// A bladed system driven at Ω(t), ready for the integrators of [`crate::integrate`].
 pub struct BladedTransient {

@@ -274,7 +274,27 @@ pub struct Model {
     pub lumped: Option<lumped::LumpedModel>,
 }
 
+/// The form a model describes (a file describes exactly one; validation refuses a mix).
+#[derive(Debug, Clone, Copy)]
+pub enum ModelForm<'a> {
+    /// A finite-element rotor without blades.
+    Fe,
+    /// Blade rows on disks of a finite-element rotor.
+    BladedFe,
+    /// The seed paper's lumped blade-rotor-bearing model.
+    Lumped(&'a lumped::LumpedModel),
+}
+
 impl Model {
+    /// The form of the model: the one place that reads it from the tables present.
+    pub fn form(&self) -> ModelForm<'_> {
+        match &self.lumped {
+            Some(l) => ModelForm::Lumped(l),
+            None if !self.blades.is_empty() => ModelForm::BladedFe,
+            None => ModelForm::Fe,
+        }
+    }
+
     /// Reads a model file, native or ROSS (detected from its content).
     pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
         let path = path.as_ref();

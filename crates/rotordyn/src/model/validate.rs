@@ -131,10 +131,8 @@ impl Model {
         super::drive::check(self, origin)?;
         if let Some(l) = &self.lumped {
             l.validate(&format!("{origin}: lumped"))?;
-            if self.shaft.is_empty() {
-                // A lumped model needs no shaft; blade rows on FE disks would.
-                return super::blades::check_sets(self, origin);
-            }
+            check_single_form(self, origin)?;
+            return Ok(());
         }
         if self.shaft.is_empty() {
             return Err(Error::invalid(
@@ -297,4 +295,31 @@ impl Model {
         super::blades::check_sets(self, origin)?;
         Ok(())
     }
+}
+
+/// A `[lumped]` model is a whole rotor of its own: a file that also has finite-element parts
+/// describes two rotors and is refused, naming both tables.
+fn check_single_form(model: &Model, origin: &str) -> Result<()> {
+    let fe_tables: Vec<&str> = [
+        ("[[shaft]]", !model.shaft.is_empty()),
+        ("[[disk]]", !model.disks.is_empty()),
+        ("[[point_mass]]", !model.point_masses.is_empty()),
+        ("[[bearing]]", !model.bearings.is_empty()),
+        ("[[drive]]", !model.drives.is_empty()),
+        ("[[blades]]", !model.blades.is_empty()),
+    ]
+    .into_iter()
+    .filter_map(|(name, present)| present.then_some(name))
+    .collect();
+    if fe_tables.is_empty() {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        origin,
+        "lumped",
+        format!("[lumped] with {}", fe_tables.join(", ")),
+        "one rotor per file: either the lumped blade-rotor-bearing model ([lumped], with its \
+         blades in [lumped.blades] and nonlinear elements on stations 1-3) or a finite-element \
+         rotor ([[shaft]], [[disk]], [[bearing]], [[blades]], ...); remove one of the two",
+    ))
 }
