@@ -112,7 +112,7 @@ fn assert_csv(path: &Path) {
     );
 }
 
-const WHIRLS: &[&str] = &["forward", "backward", "mixed"];
+const WHIRLS: &[&str] = &["forward", "backward", "mixed", "none"];
 const KINDS: &[&str] = &["lateral", "torsional", "axial", "blade", "coupled"];
 
 #[test]

@@ -9,7 +9,8 @@
 
 use faer::{c64, Mat};
 
-use super::bladed_modal::{classify, finish, BladedMethod, BladedModalResult, Weights};
+use super::bladed_modal::classify::{classify, finish, Weights};
+use super::bladed_modal::types::{BladedMethod, BladedModalResult};
 use super::modal::frequency_scale;
 use crate::assembly::bladed::BladedSystem;
 use crate::error::Result;

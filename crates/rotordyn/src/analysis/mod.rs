@@ -16,6 +16,7 @@ pub mod static_load;
 pub mod transient;
 pub mod ucs;
 pub mod unbalance;
+pub mod whirl;
 
 pub use campbell::{campbell, CampbellOptions, CampbellResult, CriticalSpeed};
 pub use modal::{modal, ModalOptions, ModalResult, Mode, ModeKind, Whirl};

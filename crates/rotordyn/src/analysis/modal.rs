@@ -15,8 +15,10 @@ pub enum Whirl {
     Forward,
     /// Every node whirls against the spin.
     Backward,
-    /// Nodes disagree, or the mode has no lateral motion (torsional and axial modes).
+    /// Nodes disagree (some whirl forward, others backward, or the orbits are lines).
     Mixed,
+    /// No whirl: a torsional or axial mode, or a repeated pair at standstill.
+    None,
 }
 
 /// What kind of motion dominates a mode.
@@ -182,7 +184,7 @@ pub fn make_mode(
     let kind = kind_of(group_fractions(&shape, groups, mdiag));
     let whirl = match kind {
         ModeKind::Lateral | ModeKind::Coupled | ModeKind::Blade => whirl_of(&shape, dofs),
-        _ => Whirl::Mixed,
+        _ => Whirl::None,
     };
     let (wn, wd, zeta, logdec) = if rigid {
         (0.0, 0.0, 0.0, 0.0)
@@ -273,10 +275,70 @@ pub fn modal_with(
         osc.iter()
             .map(|&j| make_mode(eig.values[j], column(j), false, &sys.dofs, &groups, &mdiag)),
     );
+    let xy: Vec<(usize, usize)> = (0..sys.dofs.n_nodes())
+        .filter_map(|n| Some((sys.dofs.get(n, Dof::X)?, sys.dofs.get(n, Dof::Y)?)))
+        .collect();
+    resolve_repeated_pairs(
+        &mut modes,
+        speed,
+        &xy,
+        |m| &mut m.shape,
+        |m| {
+            (
+                c64::new(m.eigenvalue_re, m.eigenvalue_im),
+                m.rigid_body,
+                m.kind,
+            )
+        },
+        |m, w| m.whirl = w,
+    );
     Ok(ModalResult {
         speed_rad_s: speed,
         modes,
     })
+}
+
+/// Relabels the exactly repeated pairs among consecutive `modes`: at standstill both carry
+/// no whirl; at speed their shapes become the forward and the backward circular mode
+/// (see [`super::whirl`]). Accessors give a mode's shape, its (λ, rigid, kind) and set its
+/// whirl, so finite-element and bladed modes share it.
+pub(crate) fn resolve_repeated_pairs<T>(
+    modes: &mut [T],
+    speed: f64,
+    xy: &[(usize, usize)],
+    shape: impl Fn(&mut T) -> &mut Vec<c64>,
+    info: impl Fn(&T) -> (c64, bool, ModeKind),
+    set_whirl: impl Fn(&mut T, Whirl),
+) {
+    let mut i = 0;
+    while i + 1 < modes.len() {
+        let (la, ra, ka) = info(&modes[i]);
+        let (lb, rb, kb) = info(&modes[i + 1]);
+        let lateral = |k: ModeKind| !matches!(k, ModeKind::Torsional | ModeKind::Axial);
+        if ra || rb || !lateral(ka) || !lateral(kb) || !super::whirl::is_repeated(la, lb) {
+            i += 1;
+            continue;
+        }
+        if speed == 0.0 {
+            set_whirl(&mut modes[i], Whirl::None);
+            set_whirl(&mut modes[i + 1], Whirl::None);
+        } else {
+            let (head, tail) = modes.split_at_mut(i + 1);
+            let (a, b) = (&mut head[i], &mut tail[0]);
+            let (sa, sb) = (shape(a).clone(), shape(b).clone());
+            if let Some((f, bw)) = super::whirl::circular_combinations(&sa, &sb, xy) {
+                let mut fwd = super::whirl::combine(&sa, &sb, f);
+                let mut bwd = super::whirl::combine(&sa, &sb, bw);
+                normalize_shape(&mut fwd);
+                normalize_shape(&mut bwd);
+                *shape(a) = fwd;
+                *shape(b) = bwd;
+                set_whirl(a, Whirl::Forward);
+                set_whirl(b, Whirl::Backward);
+            }
+        }
+        i += 2;
+    }
 }
 
 impl ModalResult {

@@ -16,23 +16,7 @@ use crate::error::{Error, Result};
 use crate::linalg::band::BandMatrix;
 use crate::model::{BearingKind, Model};
 
-/// Standard gravity, m/s².
-pub const STANDARD_GRAVITY: f64 = 9.80665;
-
-/// A static force and moment at a node.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-pub struct StaticLoad {
-    /// Node index (shaft node, or support node for forces only).
-    pub node: usize,
-    /// Force along x, N.
-    pub fx: f64,
-    /// Force along y, N.
-    pub fy: f64,
-    /// Moment about x (work-conjugate to rx), N·m.
-    pub mx: f64,
-    /// Moment about y (work-conjugate to ry), N·m.
-    pub my: f64,
-}
+pub use crate::model::loads::{StaticLoad, STANDARD_GRAVITY};
 
 /// Options of [`static_analysis`].
 #[derive(Debug, Clone)]

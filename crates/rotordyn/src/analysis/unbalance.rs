@@ -20,16 +20,7 @@ use crate::assembly::{Dof, RotorSystem};
 use crate::error::{Error, Result};
 use crate::linalg::band::BandLu;
 
-/// A point unbalance rotating with the shaft.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Unbalance {
-    /// Node it sits at.
-    pub node: usize,
-    /// Mass times eccentricity, kg·m.
-    pub magnitude_kg_m: f64,
-    /// Angular position at t = 0 from x toward y, degrees.
-    pub phase_deg: f64,
-}
+pub use crate::model::loads::Unbalance;
 
 /// A displacement probe: the response along a direction in the x–y plane.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

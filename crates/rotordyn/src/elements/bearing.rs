@@ -1,7 +1,7 @@
 //! Linear bearing, seal and support elements: 2×2 stiffness, damping and mass between a node
 //! and ground or a support node.
 
-use crate::model::Bearing;
+use serde::Serialize;
 
 /// The 2×2 coefficient blocks of a bearing at one speed, row-major `[xx, xy, yx, yy]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,8 +48,8 @@ pub fn stamp(
 
 #[cfg(test)]
 mod tests {
+    use super::Coefficient;
     use super::*;
-    use crate::model::Coefficient;
 
     #[test]
     fn tables_interpolate_and_extrapolate_linearly() {
@@ -76,5 +76,117 @@ mod tests {
             let s: f64 = (0..4).map(|r| m[r][c]).sum();
             assert_eq!(s, 0.0);
         }
+    }
+}
+
+/// What a linear bearing element represents.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BearingKind {
+    /// A bearing.
+    Bearing,
+    /// An annular seal.
+    Seal,
+    /// A support (pedestal) spring to ground.
+    Support,
+}
+
+/// A bearing coefficient: constant, or one value per entry of the bearing's speed table.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Coefficient {
+    /// The same at all speeds.
+    Constant(f64),
+    /// One value per speed of [`Bearing::speeds`].
+    Table(Vec<f64>),
+}
+
+impl Coefficient {
+    /// Value at `speed`, interpolated (and extrapolated) linearly in the table.
+    pub fn at(&self, speeds: &[f64], speed: f64) -> f64 {
+        match self {
+            Coefficient::Constant(v) => *v,
+            Coefficient::Table(values) => interp_linear(speeds, values, speed),
+        }
+    }
+
+    /// True when the coefficient is zero at every speed.
+    pub fn is_zero(&self) -> bool {
+        match self {
+            Coefficient::Constant(v) => *v == 0.0,
+            Coefficient::Table(v) => v.iter().all(|x| *x == 0.0),
+        }
+    }
+}
+
+/// Piecewise-linear interpolation with linear extrapolation beyond the ends.
+pub fn interp_linear(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    match xs.len() {
+        0 => 0.0,
+        1 => ys[0],
+        n => {
+            let i = match xs.iter().position(|&xi| xi > x) {
+                Some(0) => 0,
+                Some(i) => i - 1,
+                None => n - 2,
+            }
+            .min(n - 2);
+            let t = (x - xs[i]) / (xs[i + 1] - xs[i]);
+            ys[i] + t * (ys[i + 1] - ys[i])
+        }
+    }
+}
+
+/// Linear 2×2 bearing, seal or support between a node and ground or a support node.
+///
+/// Coefficients are ordered `[xx, xy, yx, yy]`; the force on the node is
+/// `−K (q − q_link) − C (q̇ − q̇_link) − M q̈`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bearing {
+    /// Node index the bearing acts on.
+    pub node: usize,
+    /// Node on the other side (a support node), or `None` for ground.
+    pub link: Option<usize>,
+    /// Bearing, seal or support.
+    pub kind: BearingKind,
+    /// Rotor speeds of the coefficient tables, rad/s (empty when all are constant).
+    pub speeds: Vec<f64>,
+    /// Stiffness `[kxx, kxy, kyx, kyy]`, N/m.
+    pub k: [Coefficient; 4],
+    /// Damping `[cxx, cxy, cyx, cyy]`, N·s/m.
+    pub c: [Coefficient; 4],
+    /// Added mass `[mxx, mxy, myx, myy]`, kg.
+    pub m: [Coefficient; 4],
+    /// Label shown in messages.
+    pub tag: String,
+}
+
+impl Bearing {
+    /// A bearing to ground with constant, uncoupled stiffness and damping.
+    pub fn isotropic(node: usize, k: f64, c: f64, tag: &str) -> Bearing {
+        use Coefficient::Constant as C;
+        Bearing {
+            node,
+            link: None,
+            kind: BearingKind::Bearing,
+            speeds: vec![],
+            k: [C(k), C(0.0), C(0.0), C(k)],
+            c: [C(c), C(0.0), C(0.0), C(c)],
+            m: [C(0.0), C(0.0), C(0.0), C(0.0)],
+            tag: tag.to_string(),
+        }
+    }
+
+    /// Stiffness, damping and mass 2×2 matrices (row-major) at `speed`.
+    pub fn coefficients_at(&self, speed: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
+        let eval = |a: &[Coefficient; 4]| {
+            [
+                a[0].at(&self.speeds, speed),
+                a[1].at(&self.speeds, speed),
+                a[2].at(&self.speeds, speed),
+                a[3].at(&self.speeds, speed),
+            ]
+        };
+        (eval(&self.k), eval(&self.c), eval(&self.m))
     }
 }

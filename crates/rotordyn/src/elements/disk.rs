@@ -1,6 +1,6 @@
 //! Rigid disk and point-mass elements.
 
-use crate::model::{Disk, PointMass};
+use serde::Serialize;
 
 /// A 6×6 single-node matrix in local ordering `[x, y, z, rx, ry, rz]`.
 pub type Mat6 = [[f64; 6]; 6];
@@ -58,4 +58,48 @@ mod tests {
             }
         }
     }
+}
+
+/// A rigid disk at a node.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Disk {
+    /// Node index.
+    pub node: usize,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Diametral (transverse) moment of inertia, kg·m².
+    pub id: f64,
+    /// Polar moment of inertia, kg·m².
+    pub ip: f64,
+    /// Label shown in messages.
+    pub tag: String,
+}
+
+impl Disk {
+    /// A solid-of-revolution disk from width, outer and bore diameters and density.
+    pub fn from_geometry(node: usize, width: f64, od: f64, bore: f64, rho: f64, tag: &str) -> Disk {
+        let mass = rho * std::f64::consts::PI / 4.0 * (od * od - bore * bore) * width;
+        let ip = mass / 8.0 * (od * od + bore * bore);
+        let id = ip / 2.0 + mass * width * width / 12.0;
+        Disk {
+            node,
+            mass,
+            id,
+            ip,
+            tag: tag.to_string(),
+        }
+    }
+}
+
+/// A point mass at a node (shaft node or support node).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PointMass {
+    /// Node index.
+    pub node: usize,
+    /// Mass acting in x, kg.
+    pub mx: f64,
+    /// Mass acting in y, kg.
+    pub my: f64,
+    /// Label shown in messages.
+    pub tag: String,
 }

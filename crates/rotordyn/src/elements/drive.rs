@@ -2,7 +2,7 @@
 //! relative to the prescribed rotation Ωt) and the motor, which turns at exactly Ωt.
 
 use super::disk::Mat6;
-use crate::model::Drive;
+use serde::Serialize;
 
 /// Local index of rz in a node's `[x, y, z, rx, ry, rz]` block.
 const RZ: usize = 5;
@@ -65,4 +65,17 @@ mod tests {
         // Damping opposes the twist rate: the power −c φ̇² is negative.
         assert!(coupling_torque(&d, 0.0, 2.0) * 2.0 < 0.0);
     }
+}
+
+/// A torsional spring–damper between a shaft node's rz and the prescribed rotation Ωt.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Drive {
+    /// Shaft node the coupling acts on.
+    pub node: usize,
+    /// Torsional stiffness k_d, N·m/rad.
+    pub stiffness: f64,
+    /// Torsional damping c_d, N·m·s/rad.
+    pub damping: f64,
+    /// Label shown in messages.
+    pub tag: String,
 }

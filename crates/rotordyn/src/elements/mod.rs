@@ -16,6 +16,7 @@ pub mod rub;
 pub mod section;
 pub mod sfd;
 pub mod shaft;
+pub mod shaft_spec;
 
 /// A dense 12×12 element matrix in local ordering (two nodes × six DOFs).
 pub type Mat12 = [[f64; 12]; 12];

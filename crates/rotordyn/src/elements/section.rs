@@ -1,6 +1,6 @@
 //! Annular cross-sections of shaft elements, possibly tapered.
 
-use crate::model::ShaftElement;
+use super::shaft_spec::ShaftElement;
 use std::f64::consts::PI;
 
 /// Geometry of an annular section, linear in diameter along the element.

@@ -8,8 +8,8 @@
 
 use super::quadrature::gauss6;
 use super::section::{cowper_shear_coefficient, Section};
+pub use super::shaft_spec::{Material, ShaftElement};
 use super::{zero12, Mat12};
-use crate::model::ShaftElement;
 
 /// Per-plane 4×4 matrix over `[w1, θ1, w2, θ2]` with θ = dw/dz.
 pub type Mat4 = [[f64; 4]; 4];

@@ -12,7 +12,7 @@
 //! factorisation (`lowrank`). Derivations: docs/theory/time-integration.md.
 
 use super::SpeedProfile;
-use crate::analysis::unbalance::Unbalance;
+use crate::model::loads::Unbalance;
 use crate::assembly::{Dof, DofMap, RotorSystem};
 use crate::elements::bearing::{stamp, BearingCoefficients};
 use crate::elements::nonlinear::{NlInput, NlOutput, NonlinearElement};
@@ -36,27 +36,14 @@ pub use parts::acceleration_stiffness;
 pub(crate) use parts::LinearParts;
 pub use torque::check_run_up;
 
-/// A harmonic force F = A cos(ω t + φ) on one DOF of a node.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HarmonicForce {
-    /// Node it acts on.
-    pub node: usize,
-    /// Which DOF of the node (force for x, y, z; moment for rx, ry, rz).
-    pub dof: Dof,
-    /// Amplitude A, N or N·m (0-peak).
-    pub amplitude: f64,
-    /// Angular frequency ω, rad/s.
-    pub frequency_rad_s: f64,
-    /// Phase φ, degrees.
-    pub phase_deg: f64,
-}
+pub use crate::model::loads::HarmonicForce;
 
 /// Excitations and speed of a transient run.
 #[derive(Debug, Clone)]
 pub struct FeOptions {
     /// Rotor speed Ω(t).
     pub speed: SpeedProfile,
-    /// Unbalances (same convention as [`crate::analysis::unbalance`]).
+    /// Unbalances (same convention as the unbalance response).
     pub unbalances: Vec<Unbalance>,
     /// Gravitational acceleration `[gx, gy]`, m/s² (`None`: no gravity; y up ⇒ `[0, −9.81]`).
     pub gravity: Option<[f64; 2]>,

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::validate::{non_negative, positive};
+use super::checks::{non_negative, positive};
 use crate::elements::blade::{BladeGeometry, Direction};
 use crate::error::{Error, Result};
 
@@ -126,7 +126,7 @@ impl BladeRow {
             ));
         }
         for a in &self.angles {
-            super::validate::finite(loc, "angles", *a)?;
+            super::checks::finite(loc, "angles", *a)?;
         }
         self.geometry.validate().map_err(|e| relocate(e, loc))?;
         let nu = self.geometry.e / (2.0 * self.geometry.g) - 1.0;
@@ -239,7 +239,7 @@ pub fn parse_row(b: &BladeSetIn, loc: &str, default_tag: &str) -> Result<BladeRo
                 ));
             }
             for &v in a {
-                super::validate::finite(loc, "angles", v)?;
+                super::checks::finite(loc, "angles", v)?;
             }
             let mut s: Vec<f64> = a.iter().map(|v| v.rem_euclid(360.0)).collect();
             s.sort_by(f64::total_cmp);

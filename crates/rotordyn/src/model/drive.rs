@@ -1,23 +1,12 @@
 //! Torsional drives (`[[drive]]`): the motor coupling that imposes the rotor speed (model
 //! layer). The element's matrices are in `elements::drive`.
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
-use super::validate::{non_negative, positive};
+use super::checks::{non_negative, positive};
 use crate::error::{Error, Result};
 
-/// A torsional spring–damper between a shaft node's rz and the prescribed rotation Ωt.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Drive {
-    /// Shaft node the coupling acts on.
-    pub node: usize,
-    /// Torsional stiffness k_d, N·m/rad.
-    pub stiffness: f64,
-    /// Torsional damping c_d, N·m·s/rad.
-    pub damping: f64,
-    /// Label shown in messages.
-    pub tag: String,
-}
+pub use crate::elements::drive::Drive;
 
 /// A `[[drive]]` table as written in a native model file.
 #[derive(Debug, Clone, Deserialize)]

@@ -8,7 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::blades::{parse_row, BladeRow, BladeSetIn};
-use super::validate::{finite, non_negative, positive};
+use super::checks::{finite, non_negative, positive};
 use crate::elements::blade::Direction;
 use crate::error::{Error, Result};
 
@@ -112,8 +112,7 @@ pub struct LumpedModel {
     pub blades: Option<BladeRow>,
 }
 
-/// Standard gravity, m/s².
-pub const STANDARD_GRAVITY: f64 = 9.80665;
+pub use super::loads::STANDARD_GRAVITY;
 
 impl LumpedModel {
     /// Checks every value; `loc` names the table in messages (e.g. `brsb.toml: lumped`).

@@ -3,7 +3,7 @@
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
-use super::validate::{non_negative, positive};
+use super::checks::{non_negative, positive};
 use super::{
     Bearing, BearingKind, Coefficient, Disk, DofSelection, Material, Model, PointMass, ShaftElement,
 };

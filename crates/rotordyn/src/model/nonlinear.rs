@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::validate::{finite, non_negative, positive};
+use super::checks::{finite, non_negative, positive};
 use crate::elements::ball_bearing::BallBearingParams;
 use crate::elements::blade_rub::BladeRubParams;
 use crate::elements::contact::{Penalty, DEFAULT_DAMPING_DEPTH};

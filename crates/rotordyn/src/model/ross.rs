@@ -216,7 +216,7 @@ fn shaft(c: &Ctx) -> Result<ShaftElement> {
         node: c.node("n")?,
         length: {
             let l = c.num("L")?;
-            super::validate::positive(&c.loc, "L", l)?;
+            super::checks::positive(&c.loc, "L", l)?;
             l
         },
         id_left: c.num_or("idl", 0.0)?,

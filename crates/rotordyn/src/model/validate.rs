@@ -1,41 +1,8 @@
 //! Checks of a model's values and references, with errors that name file, element and field.
 
+use super::checks::{finite, non_negative, positive};
 use super::{Bearing, BearingKind, Coefficient, Model};
 use crate::error::{Error, Result};
-
-pub(super) fn positive(loc: &str, field: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::invalid(
-            loc,
-            field,
-            v,
-            "must be a positive finite number",
-        ))
-    }
-}
-
-pub(super) fn non_negative(loc: &str, field: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(Error::invalid(
-            loc,
-            field,
-            v,
-            "must be zero or a positive finite number",
-        ))
-    }
-}
-
-pub(super) fn finite(loc: &str, field: &str, v: f64) -> Result<()> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(Error::invalid(loc, field, v, "must be a finite number"))
-    }
-}
 
 fn check_bearing(origin: &str, i: usize, b: &Bearing, model: &Model) -> Result<()> {
     // `i` counts elements of the same kind, so it matches `[[bearing]]`/`[[seal]]`/`[[pedestal]]`.

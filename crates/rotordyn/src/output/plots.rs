@@ -50,6 +50,7 @@ fn whirl_style(w: Whirl) -> (&'static str, Style) {
                 .with_stroke(Stroke::Dotted)
                 .with_width(2.0),
         ),
+        Whirl::None => ("no whirl", Style::line(palette(4))),
     }
 }
 

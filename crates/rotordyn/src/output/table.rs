@@ -11,6 +11,7 @@ pub fn whirl_name(w: Whirl) -> &'static str {
         Whirl::Forward => "forward",
         Whirl::Backward => "backward",
         Whirl::Mixed => "mixed",
+        Whirl::None => "none",
     }
 }
 

@@ -3,7 +3,7 @@
 
 use faer::c64;
 
-use super::{BladedMode, Coupling, Frame};
+use super::types::{BladedMode, Coupling, Frame};
 use crate::analysis::modal::{node_whirl, normalize_shape, ModeKind, Whirl};
 use crate::assembly::bladed::BladedSystem;
 
@@ -214,7 +214,7 @@ pub(crate) fn classify(
         _ => ModeKind::Blade,
     };
     let whirl = if matches!(kind, ModeKind::Torsional) || frac[0] < 1e-8 {
-        Whirl::Mixed
+        Whirl::None
     } else {
         whirl_of(w, &rotor, rotor_freq)
     };
@@ -289,6 +289,15 @@ fn mass_weighted(sys: &BladedSystem, w: &Weights, z: &[c64]) -> Vec<c64> {
         }
     }
     out
+}
+
+/// Recomputes each mode's mass-weighted shape from its shape (after repeated pairs were
+/// recombined).
+pub(crate) fn reweight(sys: &BladedSystem, speed: f64, modes: &mut [BladedMode]) {
+    let w = Weights::new(sys, speed);
+    for m in modes {
+        m.weighted_shape = mass_weighted(sys, &w, &m.shape);
+    }
 }
 
 /// Whirl of the rotor component `p` oscillating at `freq` rad/s.

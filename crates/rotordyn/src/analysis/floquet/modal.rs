@@ -5,7 +5,8 @@ use faer::{c64, Mat};
 use rustfft::num_complex::Complex;
 
 use super::{eigen_balanced, log_c, monodromy_for, FloquetOptions};
-use crate::analysis::bladed_modal::{classify, finish, BladedMethod, BladedModalResult, Weights};
+use crate::analysis::bladed_modal::classify::{classify, finish, Weights};
+use crate::analysis::bladed_modal::types::{BladedMethod, BladedModalResult};
 use crate::analysis::modal::diagonal_frequency_scale;
 use crate::assembly::bladed::BladedSystem;
 use crate::error::Result;
