@@ -3,10 +3,14 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
+use rotordyn::analysis::bladed_campbell::{bladed_campbell_with, BladedCampbellOptions};
+use rotordyn::analysis::bladed_modal::{bladed_modal, BladedModalOptions};
 use rotordyn::analysis::{self, CampbellOptions, ModalOptions, UcsOptions};
-use rotordyn::assembly::RotorSystem;
+use rotordyn::assembly::bladed::BladedSystem;
+use rotordyn::assembly::{Rotor, RotorSystem};
 use rotordyn::model::examples;
-use rotordyn::output::{csv_out, plots, table};
+use rotordyn::output::bladed_plots::{bladed_mode_svg, RotorView};
+use rotordyn::output::{bladed_out, csv_out, plots, table};
 use rotordyn::units;
 
 use crate::io::{load, out_dir, print_json, progress, write};
@@ -99,7 +103,7 @@ fn write_campbell_files(dir: &Path, c: &analysis::CampbellResult, orders: &[f64]
 pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result<()> {
     let rotor = load(path)?;
     if rotor.is_bladed() {
-        return crate::cmd_bladed::modal(&rotor, speed, modes, out);
+        return bladed_modal_cmd(&rotor, speed, modes, out);
     }
     let sys = rotor.fe_for("modal")?;
     let w = units::parse_speed(speed)?;
@@ -132,7 +136,7 @@ pub fn campbell(
 ) -> Result<()> {
     let rotor = load(path)?;
     if rotor.is_bladed() {
-        return crate::cmd_bladed::campbell(&rotor, speeds, modes, orders, out);
+        return bladed_campbell_cmd(&rotor, speeds, modes, orders, out);
     }
     let sys = rotor.fe_for("campbell")?;
     let speeds = units::parse_speed_range(speeds)?;
@@ -192,6 +196,86 @@ pub fn ucs(path: &Path, stiffness: &str, modes: usize, out: &OutputArgs) -> Resu
         out_dir(dir)?;
         csv_out::write_ucs(dir, &u)?;
         write(dir, "ucs.svg", &plots::ucs_svg(&u))?;
+    }
+    Ok(())
+}
+
+/// The bladed system of `rotor` at `speed` (callers check that the rotor is bladed).
+fn bladed_at(rotor: &Rotor, speed: f64) -> rotordyn::error::Result<BladedSystem> {
+    rotor
+        .bladed_at(speed)?
+        .ok_or_else(|| rotordyn::error::Error::Argument("the rotor has no blades".into()))
+}
+
+/// `rotordyn modal` on a bladed model.
+fn bladed_modal_cmd(rotor: &Rotor, speed: &str, modes: usize, out: &OutputArgs) -> Result<()> {
+    let w = units::parse_speed(speed)?;
+    let sys = bladed_at(rotor, w)?;
+    let r = bladed_modal(
+        &sys,
+        w,
+        &BladedModalOptions {
+            n_modes: Some(modes),
+            ..Default::default()
+        },
+    )?;
+    if out.json {
+        print_json(&r)?;
+    } else {
+        out!("{}", bladed_out::modal_table(&r));
+    }
+    if let Some(dir) = &out.out {
+        out_dir(dir)?;
+        write(dir, "modes.csv", &bladed_out::modal_csv(&r))?;
+        let view = match rotor.fe() {
+            Some(fe) => RotorView::Fe(&fe.dofs),
+            None => RotorView::Named,
+        };
+        for (i, m) in r
+            .modes
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| !m.rigid_body)
+            .take(12)
+        {
+            let title = bladed_out::mode_title(i, m, r.speed_rad_s);
+            let svg = bladed_mode_svg(&title, &sys, m, view);
+            write(dir, &format!("mode_shape_{i}.svg"), &svg)?;
+        }
+    }
+    Ok(())
+}
+
+/// `rotordyn campbell` on a bladed model.
+fn bladed_campbell_cmd(
+    rotor: &Rotor,
+    speeds: &str,
+    modes: usize,
+    orders: &[f64],
+    out: &OutputArgs,
+) -> Result<()> {
+    let speeds = units::parse_speed_range(speeds)?;
+    if let Some(o) = orders.iter().find(|o| !(o.is_finite() && **o > 0.0)) {
+        anyhow::bail!("--orders: {o} is not a positive number");
+    }
+    let opts = BladedCampbellOptions {
+        n_modes: modes,
+        orders: orders.to_vec(),
+        ..Default::default()
+    };
+    let bar = progress(speeds.len() as u64);
+    let c = bladed_campbell_with(&|s| bladed_at(rotor, s), &speeds, &opts, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    if out.json {
+        print_json(&c)?;
+    } else {
+        out!("{}", bladed_out::campbell_table(&c));
+    }
+    if let Some(dir) = &out.out {
+        out_dir(dir)?;
+        write(dir, "campbell.csv", &bladed_out::campbell_csv(&c))?;
+        write(dir, "critical_speeds.csv", &bladed_out::critical_csv(&c))?;
+        write(dir, "campbell.svg", &bladed_out::campbell_svg(&c, orders))?;
     }
     Ok(())
 }

@@ -18,7 +18,6 @@ macro_rules! outln {
 }
 
 mod cmd_blade;
-mod cmd_bladed;
 mod cmd_stability;
 mod cmd_static;
 mod cmd_transient;

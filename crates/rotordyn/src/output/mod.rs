@@ -1,5 +1,6 @@
 //! Output of analysis results: tables for people, CSV, and SVG plots.
 
+pub mod bladed_out;
 pub mod bladed_plots;
 pub mod csv_out;
 pub mod forced;

@@ -1,116 +1,19 @@
-//! `rotordyn modal` and `rotordyn campbell` on bladed models (a `[lumped]` model or blade
-//! rows on disks): coupled rotor–blade modes by Coleman coordinates or Floquet theory.
+//! Tables, CSV and the Campbell SVG of the bladed analyses (lumped model or blade rows on
+//! finite-element disks): coupled rotor-blade modes with kind, nodal diameter and frame.
 
 use std::fmt::Write as _;
 
-use anyhow::Result;
-use rotordyn::analysis::bladed_campbell::{
-    bladed_campbell_with, BladedCampbellOptions, BladedCampbellResult, BladedCriticalSpeed,
-};
-use rotordyn::analysis::bladed_modal::{
-    bladed_modal, BladedModalOptions, BladedModalResult, BladedMode, Coupling, Frame,
-};
-use rotordyn::analysis::ModeKind;
-use rotordyn::assembly::bladed::BladedSystem;
-use rotordyn::assembly::Rotor;
-use rotordyn::output::bladed_plots::{bladed_mode_svg, RotorView};
-use rotordyn::output::svg::{palette, Chart, Marker, Series, Stroke, Style};
-use rotordyn::output::table;
-use rotordyn::units;
-
-use crate::io::{out_dir, print_json, progress, write};
-use crate::OutputArgs;
-
-/// The bladed system of `rotor` at `speed` (callers check that the rotor is bladed).
-fn bladed_at(rotor: &Rotor, speed: f64) -> rotordyn::error::Result<BladedSystem> {
-    rotor
-        .bladed_at(speed)?
-        .ok_or_else(|| rotordyn::error::Error::Argument("the rotor has no blades".into()))
-}
+use crate::analysis::bladed_campbell::{BladedCampbellResult, BladedCriticalSpeed};
+use crate::analysis::bladed_modal::{BladedModalResult, BladedMode, Coupling, Frame};
+use crate::analysis::ModeKind;
+use crate::output::svg::{palette, Chart, Marker, Series, Stroke, Style};
+use crate::output::table;
+use crate::units;
 
 const HZ: f64 = 1.0 / (2.0 * std::f64::consts::PI);
 
-/// `rotordyn modal` on a bladed model.
-pub fn modal(rotor: &Rotor, speed: &str, modes: usize, out: &OutputArgs) -> Result<()> {
-    let w = units::parse_speed(speed)?;
-    let sys = bladed_at(rotor, w)?;
-    let r = bladed_modal(
-        &sys,
-        w,
-        &BladedModalOptions {
-            n_modes: Some(modes),
-            ..Default::default()
-        },
-    )?;
-    if out.json {
-        print_json(&r)?;
-    } else {
-        out!("{}", modal_table(&r));
-    }
-    if let Some(dir) = &out.out {
-        out_dir(dir)?;
-        write(dir, "modes.csv", &modal_csv(&r))?;
-        let view = match rotor.fe() {
-            Some(fe) => RotorView::Fe(&fe.dofs),
-            None => RotorView::Named,
-        };
-        for (i, m) in r
-            .modes
-            .iter()
-            .enumerate()
-            .filter(|(_, m)| !m.rigid_body)
-            .take(12)
-        {
-            let title = format!(
-                "Mode {i}: {:.2} Hz ({} frame), {}, {}, at {:.0} rpm",
-                m.damped_frequency_rad_s * HZ,
-                frame_name(m.frame),
-                kind_label(m.kind, m.nodal_diameter, m.couples_with),
-                table::whirl_name(m.whirl),
-                units::rad_s_to_rpm(r.speed_rad_s)
-            );
-            let svg = bladed_mode_svg(&title, &sys, m, view);
-            write(dir, &format!("mode_shape_{i}.svg"), &svg)?;
-        }
-    }
-    Ok(())
-}
-
-/// `rotordyn campbell` on a bladed model.
-pub fn campbell(
-    rotor: &Rotor,
-    speeds: &str,
-    modes: usize,
-    orders: &[f64],
-    out: &OutputArgs,
-) -> Result<()> {
-    let speeds = units::parse_speed_range(speeds)?;
-    if let Some(o) = orders.iter().find(|o| !(o.is_finite() && **o > 0.0)) {
-        anyhow::bail!("--orders: {o} is not a positive number");
-    }
-    let opts = BladedCampbellOptions {
-        n_modes: modes,
-        orders: orders.to_vec(),
-        ..Default::default()
-    };
-    let bar = progress(speeds.len() as u64);
-    let c = bladed_campbell_with(&|s| bladed_at(rotor, s), &speeds, &opts, &|| bar.inc(1))?;
-    bar.finish_and_clear();
-    if out.json {
-        print_json(&c)?;
-    } else {
-        out!("{}", campbell_table(&c));
-    }
-    if let Some(dir) = &out.out {
-        out_dir(dir)?;
-        write(dir, "campbell.csv", &campbell_csv(&c))?;
-        write(dir, "critical_speeds.csv", &critical_csv(&c))?;
-        write(dir, "campbell.svg", &campbell_svg(&c, orders))?;
-    }
-    Ok(())
-}
-
-fn kind_label(kind: ModeKind, nd: Option<usize>, cw: Option<Coupling>) -> String {
+/// Kind of a bladed mode with its nodal diameter and coupling, e.g. `coupled 1ND+lat`.
+pub fn kind_label(kind: ModeKind, nd: Option<usize>, cw: Option<Coupling>) -> String {
     let k = table::kind_name(kind);
     match (nd, cw) {
         (Some(d), Some(c)) => format!("{k} {d}ND{}", coupling_name(c)),
@@ -127,7 +30,8 @@ fn coupling_name(c: Coupling) -> &'static str {
     }
 }
 
-fn frame_name(f: Frame) -> &'static str {
+/// Name of a frame: `inertial` or `rotating`.
+pub fn frame_name(f: Frame) -> &'static str {
     match f {
         Frame::Inertial => "inertial",
         Frame::Rotating => "rotating",
@@ -141,7 +45,8 @@ fn method_name(r: &BladedModalResult) -> String {
         .unwrap_or_default()
 }
 
-fn modal_table(r: &BladedModalResult) -> String {
+/// Table of the bladed modes at one speed.
+pub fn modal_table(r: &BladedModalResult) -> String {
     let rows: Vec<Vec<String>> = r
         .modes
         .iter()
@@ -184,7 +89,8 @@ fn mode_row(i: usize, m: &BladedMode) -> Vec<String> {
     ]
 }
 
-fn modal_csv(r: &BladedModalResult) -> String {
+/// CSV of the bladed modes at one speed.
+pub fn modal_csv(r: &BladedModalResult) -> String {
     let mut s = String::from(
         "mode,frequency_rad_s,frequency_hz,natural_frequency_rad_s,damping_ratio,log_dec,kind,nodal_diameter,couples_with,whirl,frame,blade_energy_fraction,rigid,inertial_frequency_rad_s,rotating_frequency_rad_s\n",
     );
@@ -222,7 +128,8 @@ fn track_label(c: &BladedCampbellResult, t: usize) -> String {
     kind_label(tr.kind, tr.nodal_diameter, tr.couples_with)
 }
 
-fn campbell_table(c: &BladedCampbellResult) -> String {
+/// Table of the bladed Campbell diagram and its critical speeds.
+pub fn campbell_table(c: &BladedCampbellResult) -> String {
     let mut s =
         String::from("Bladed Campbell diagram: damped frequencies (Hz), each track in its frame\n");
     for n in &c.notes {
@@ -306,10 +213,11 @@ fn critical_table(c: &BladedCampbellResult) -> String {
 }
 
 fn order_name(k: f64) -> String {
-    format!("{}×", rotordyn::output::svg::format_number(k))
+    format!("{}×", crate::output::svg::format_number(k))
 }
 
-fn critical_csv(c: &BladedCampbellResult) -> String {
+/// CSV of the bladed critical speeds.
+pub fn critical_csv(c: &BladedCampbellResult) -> String {
     let mut s = String::from(
         "order,frame,speed_rad_s,speed_rpm,frequency_rad_s,frequency_hz,track,kind,nodal_diameter,whirl,log_dec,engine_order_match,residual_rad_s,converged\n",
     );
@@ -338,7 +246,8 @@ fn critical_csv(c: &BladedCampbellResult) -> String {
     s
 }
 
-fn campbell_csv(c: &BladedCampbellResult) -> String {
+/// CSV of the bladed Campbell tracks.
+pub fn campbell_csv(c: &BladedCampbellResult) -> String {
     let mut s = String::from("speed_rad_s,speed_rpm");
     for t in 0..c.modes.len() {
         let _ = write!(s, ",track{t}_rad_s,track{t}_log_dec");
@@ -355,7 +264,7 @@ fn campbell_csv(c: &BladedCampbellResult) -> String {
 }
 
 /// Frequencies (Hz) against speed (rpm), one line per track, with the order lines.
-fn campbell_svg(c: &BladedCampbellResult, orders: &[f64]) -> String {
+pub fn campbell_svg(c: &BladedCampbellResult, orders: &[f64]) -> String {
     let rpm: Vec<f64> = c
         .speeds_rad_s
         .iter()
@@ -417,4 +326,16 @@ fn campbell_svg(c: &BladedCampbellResult, orders: &[f64]) -> String {
         }
     }
     chart.with_y_range(0.0, top.max(1.0) * 1.1).to_svg()
+}
+
+/// Title of a bladed mode-shape plot.
+pub fn mode_title(i: usize, m: &BladedMode, speed_rad_s: f64) -> String {
+    format!(
+        "Mode {i}: {:.2} Hz ({} frame), {}, {}, at {:.0} rpm",
+        m.damped_frequency_rad_s * HZ,
+        frame_name(m.frame),
+        kind_label(m.kind, m.nodal_diameter, m.couples_with),
+        table::whirl_name(m.whirl),
+        units::rad_s_to_rpm(speed_rad_s)
+    )
 }
