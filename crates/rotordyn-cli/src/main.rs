@@ -20,6 +20,7 @@ macro_rules! outln {
 mod cmd_blade;
 mod cmd_stability;
 mod cmd_static;
+mod cmd_sweep;
 mod cmd_transient;
 mod cmd_unbalance;
 mod commands;
@@ -112,6 +113,17 @@ enum Command {
     /// Time integration at constant speed or over a run-up: orbits, spectra, Poincaré,
     /// waterfall and tracked 1× response.
     Transient(cmd_transient::TransientArgs),
+    /// Nonlinear response against speed: Poincaré samples, bifurcation diagram, period-n /
+    /// quasi-periodic / chaotic classification and largest Lyapunov exponent per speed.
+    Sweep(cmd_sweep::SweepArgs),
+    /// Merge the points of sharded `sweep` runs in DIR into its CSV and SVG files.
+    Merge {
+        /// The --out directory of the sweep shards.
+        dir: PathBuf,
+        /// Print the per-speed classification as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     #[command(flatten)]
     Forced(cmd_unbalance::Forced),
     /// Undamped critical speed map: critical speeds against bearing stiffness.
@@ -152,6 +164,8 @@ fn main() -> ExitCode {
         Command::Static(args) => cmd_static::run(&args),
         Command::Stability(args) => cmd_stability::run(&args),
         Command::Transient(args) => cmd_transient::run(&args),
+        Command::Sweep(args) => cmd_sweep::run(&args),
+        Command::Merge { dir, json } => cmd_sweep::merge(&dir, json),
         Command::Forced(c) => c.run(),
         Command::Ucs {
             model,

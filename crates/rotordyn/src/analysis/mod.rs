@@ -13,6 +13,7 @@ pub mod signal;
 pub mod solver;
 pub mod stability;
 pub mod static_load;
+pub mod sweep;
 pub mod transient;
 pub mod ucs;
 pub mod unbalance;

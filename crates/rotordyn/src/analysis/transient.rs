@@ -38,6 +38,31 @@ pub enum Method {
 }
 
 impl Method {
+    /// Integrates `sys` from (t0, q0, v0) over the output times of `spec`.
+    pub fn integrate<S: SecondOrderSystem + ?Sized>(
+        &self,
+        sys: &mut S,
+        t0: f64,
+        q0: &[f64],
+        v0: &[f64],
+        spec: &OutputSpec,
+    ) -> Result<TransientResult> {
+        match self {
+            Method::Dopri(o) => dopri5(sys, t0, q0, v0, spec, o),
+            Method::Hht(o) => hht(sys, t0, q0, v0, spec, o),
+            Method::Sdirk(o) => sdirk(sys, t0, q0, v0, spec, o),
+        }
+    }
+
+    /// Absolute displacement tolerance of the step control, m.
+    pub fn atol(&self) -> f64 {
+        match self {
+            Method::Dopri(o) => o.atol,
+            Method::Hht(o) => o.atol,
+            Method::Sdirk(o) => o.atol,
+        }
+    }
+
     /// Short name, `dopri5`, `hht-alpha` or `sdirk`.
     pub fn name(&self) -> &'static str {
         match self {
@@ -174,9 +199,8 @@ pub fn run(
     opts: &TransientOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<TransientRun> {
-    let bladed = rotor.bladed_at(opts.speed.speed(0.0))?;
-    let nl = rotor.nonlinear_elements(bladed.as_ref())?;
-    run_system(rotor, bladed, nl, opts, progress)
+    let p = prepare(rotor, None, opts)?;
+    finish(p, opts, progress)
 }
 
 /// Runs `rotor` with the nonlinear elements `nl` instead of its model's (empty: the linear
@@ -188,20 +212,44 @@ pub fn run_with(
     opts: &TransientOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<TransientRun> {
-    let bladed = rotor.bladed_at(opts.speed.speed(0.0))?;
-    run_system(rotor, bladed, nl, opts, progress)
+    let p = prepare(rotor, Some(nl), opts)?;
+    finish(p, opts, progress)
 }
 
-fn run_system(
-    rotor: &Rotor,
-    bladed: Option<BladedSystem>,
-    nl: Vec<Box<dyn NonlinearElement>>,
+/// A rotor's system ready to integrate: the second-order system, its start state, the
+/// recorded coordinates and what the run reports beside them.
+pub struct Prepared<'a> {
+    /// The system the integrators see.
+    pub sys: Box<dyn SecondOrderSystem + 'a>,
+    /// Start displacements (the static sag under gravity, else zero).
+    pub q0: Vec<f64>,
+    /// Start velocities.
+    pub v0: Vec<f64>,
+    /// Recorded coordinates (x, y of each channel).
+    pub record: Vec<usize>,
+    /// The recorded orbits.
+    pub channels: Vec<Channel>,
+    /// Labels of the nonlinear elements.
+    pub nonlinear: Vec<String>,
+    /// Warnings about the model (e.g. a free twist).
+    pub warnings: Vec<String>,
+}
+
+/// Builds the system of `rotor` for a run with `opts`: its model's nonlinear elements, or
+/// `nl` instead when given.
+pub fn prepare<'a>(
+    rotor: &'a Rotor,
+    nl: Option<Vec<Box<dyn NonlinearElement>>>,
     opts: &TransientOptions,
-    progress: &mut dyn FnMut(f64),
-) -> Result<TransientRun> {
+) -> Result<Prepared<'a>> {
+    let bladed = rotor.bladed_at(opts.speed.speed(0.0))?;
+    let nl = match nl {
+        Some(nl) => nl,
+        None => rotor.nonlinear_elements(bladed.as_ref())?,
+    };
     match (rotor, bladed) {
-        (Rotor::Fe { sys, .. }, _) => fe_run(rotor, sys, nl, opts, progress),
-        (_, Some(b)) => bladed_run(rotor, b, nl, opts, progress),
+        (Rotor::Fe { sys, .. }, _) => fe_prepare(rotor, sys, nl, opts),
+        (_, Some(b)) => bladed_prepare(rotor, b, nl, opts),
         (_, None) => Err(Error::Argument(
             "transient: a bladed rotor without a bladed system".into(),
         )),
@@ -224,14 +272,12 @@ fn recorded_nodes(rotor: &Rotor, opts: &TransientOptions, unbalance_default: boo
     rotor.default_nodes()
 }
 
-fn fe_run(
+fn fe_prepare<'a>(
     rotor: &Rotor,
-    sys: &RotorSystem,
+    sys: &'a RotorSystem,
     nl: Vec<Box<dyn NonlinearElement>>,
     opts: &TransientOptions,
-    progress: &mut dyn FnMut(f64),
-) -> Result<TransientRun> {
-    let times = output_times(&opts.speed, opts.duration, opts.samples_per_rev)?;
+) -> Result<Prepared<'a>> {
     let labels: Vec<String> = nl.iter().map(|e| e.label().to_string()).collect();
     let warnings = free_twist_warnings(sys, &nl);
     let fo = FeOptions {
@@ -268,20 +314,25 @@ fn fe_run(
     } else {
         v0.clone()
     };
-    finish(
-        &mut fe, &q0, &v0, times, record, channels, labels, warnings, opts, progress,
-    )
+    Ok(Prepared {
+        sys: Box::new(fe),
+        q0,
+        v0,
+        record,
+        channels,
+        nonlinear: labels,
+        warnings,
+    })
 }
 
 /// Runs a bladed system `bsys` of `rotor` (the paper's lumped model or blade rows on a
 /// finite-element rotor); recorded nodes are lumped stations 1–3 or shaft nodes.
-fn bladed_run(
+fn bladed_prepare<'a>(
     rotor: &Rotor,
     bsys: BladedSystem,
     nl: Vec<Box<dyn NonlinearElement>>,
     opts: &TransientOptions,
-    progress: &mut dyn FnMut(f64),
-) -> Result<TransientRun> {
+) -> Result<Prepared<'a>> {
     let mut bsys = bsys;
     let fe = rotor.fe();
     match fe {
@@ -298,7 +349,6 @@ fn bladed_run(
     if let Some(sys) = fe {
         crate::integrate::fe_system::check_run_up(sys, &opts.speed)?;
     }
-    let times = output_times(&opts.speed, opts.duration, opts.samples_per_rev)?;
     let labels: Vec<String> = nl.iter().map(|e| e.label().to_string()).collect();
     let warnings = fe
         .map(|sys| free_twist_warnings(sys, &nl))
@@ -338,9 +388,15 @@ fn bladed_run(
     let mut bt = BladedTransient::new(bsys, opts.speed, nl)?;
     bt.add_harmonic_forces(&forces)?;
     let v0 = vec![0.0; bt.dim()];
-    finish(
-        &mut bt, &q0, &v0, times, record, channels, labels, warnings, opts, progress,
-    )
+    Ok(Prepared {
+        sys: Box::new(bt),
+        q0,
+        v0,
+        record,
+        channels,
+        nonlinear: labels,
+        warnings,
+    })
 }
 
 /// Harmonic forces on the rotor coordinates of a bladed system (shaft nodes, or lumped
@@ -398,21 +454,32 @@ fn add_unbalances(bsys: &mut BladedSystem, sys: &RotorSystem, unb: &[Unbalance])
     Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
-fn finish<S: SecondOrderSystem>(
-    sys: &mut S,
-    q0: &[f64],
-    v0: &[f64],
-    times: Vec<f64>,
-    record: Vec<usize>,
-    channels: Vec<Channel>,
-    nonlinear: Vec<String>,
-    warnings: Vec<String>,
+/// Integrates a prepared system over the output times of `opts`.
+fn finish(
+    p: Prepared<'_>,
     opts: &TransientOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<TransientRun> {
+    let times = output_times(&opts.speed, opts.duration, opts.samples_per_rev)?;
+    let Prepared {
+        mut sys,
+        q0,
+        v0,
+        record,
+        channels,
+        nonlinear,
+        warnings,
+    } = p;
     let start = Instant::now();
-    let mut result = integrate_chunked(sys, q0, v0, &times, record, &opts.method, progress)?;
+    let mut result = integrate_chunked(
+        sys.as_mut(),
+        &q0,
+        &v0,
+        &times,
+        record,
+        &opts.method,
+        progress,
+    )?;
     let profile = opts.speed;
     result.set_angles(|t| profile.angle(t));
     Ok(TransientRun {
@@ -461,11 +528,7 @@ pub fn integrate_chunked<S: SecondOrderSystem + ?Sized>(
             times: chunk.to_vec(),
             dofs: None,
         };
-        let r = match method {
-            Method::Dopri(o) => dopri5(sys, t, &q, &v, &spec, o)?,
-            Method::Hht(o) => hht(sys, t, &q, &v, &spec, o)?,
-            Method::Sdirk(o) => sdirk(sys, t, &q, &v, &spec, o)?,
-        };
+        let r = method.integrate(sys, t, &q, &v, &spec)?;
         for k in 0..r.len() {
             out.push_full(r.times[k], r.q_row(k), r.v_row(k));
         }

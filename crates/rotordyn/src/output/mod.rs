@@ -7,6 +7,7 @@ pub mod forced;
 pub mod plots;
 pub mod run_up_out;
 pub mod svg;
+pub mod sweep_out;
 pub mod table;
 pub mod time_history;
 pub mod transient_out;
