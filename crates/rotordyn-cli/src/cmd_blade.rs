@@ -15,11 +15,11 @@ use crate::OutputArgs;
 /// Arguments of `rotordyn blade`.
 #[derive(clap::Args, Clone)]
 pub struct BladeArgs {
-    /// Blade length (root to tip), m.
-    #[arg(long)]
+    /// Blade length (root to tip), m (at most 1000).
+    #[arg(long, value_parser = crate::parse::length_m)]
     pub length: f64,
     /// Radius of the blade root (disk radius), m.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = crate::parse::length_or_zero_m)]
     pub root_radius: f64,
     /// Width in the plane of rotation, m: B0 or B0:B1 (root:tip).
     #[arg(long, value_name = "B0[:B1]")]
@@ -28,16 +28,16 @@ pub struct BladeArgs {
     #[arg(long, value_name = "H0[:H1]")]
     pub thickness: String,
     /// Young's modulus, Pa.
-    #[arg(long = "E", value_name = "PA")]
+    #[arg(long = "E", value_name = "PA", value_parser = crate::parse::material)]
     pub e: f64,
     /// Shear modulus, Pa (default E/2.6, i.e. Poisson's ratio 0.3).
-    #[arg(long = "G", value_name = "PA")]
+    #[arg(long = "G", value_name = "PA", value_parser = crate::parse::material)]
     pub g: Option<f64>,
     /// Density, kg/m³.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::parse::material)]
     pub rho: f64,
-    /// Number of blade beam elements.
-    #[arg(long, default_value_t = 20)]
+    /// Number of blade beam elements, 1 to 500.
+    #[arg(long, default_value_t = 20, value_parser = crate::parse::count_in::<1, 500>)]
     pub elements: usize,
     /// Bending direction: in-plane (plane of rotation, depth = width) or out-of-plane
     /// (flapwise, depth = thickness).
@@ -50,8 +50,8 @@ pub struct BladeArgs {
     /// Speeds FROM:TO:COUNT, e.g. 0:10000rpm:21 (bare numbers are rpm).
     #[arg(long)]
     pub speeds: String,
-    /// Number of modes.
-    #[arg(long, default_value_t = 3)]
+    /// Number of modes, 1 to 100.
+    #[arg(long, default_value_t = 3, value_parser = crate::parse::count_in::<1, 100>)]
     pub modes: usize,
     /// Leave out shear deformation (Euler–Bernoulli with --no-rotary-inertia).
     #[arg(long)]
@@ -69,8 +69,13 @@ fn root_tip(flag: &str, text: &str) -> Result<(f64, f64)> {
         s.trim()
             .parse::<f64>()
             .ok()
-            .filter(|v| v.is_finite() && *v > 0.0)
-            .with_context(|| format!("--{flag} '{text}': '{s}' is not a positive number in m"))
+            .filter(|v| v.is_finite() && *v > 0.0 && *v <= crate::parse::MAX_LENGTH_M)
+            .with_context(|| {
+                format!(
+                    "--{flag} '{text}': '{s}' is not a length in m above 0 and at most {}",
+                    crate::parse::MAX_LENGTH_M
+                )
+            })
     };
     match text.split(':').collect::<Vec<_>>().as_slice() {
         [a] => {
@@ -105,7 +110,7 @@ pub fn run(a: &BladeArgs) -> Result<()> {
         shear: !a.no_shear,
         rotary_inertia: !a.no_rotary_inertia,
     };
-    let speeds = units::parse_speed_range(&a.speeds)?;
+    let speeds = units::parse_speed_range(&a.speeds).context("--speeds")?;
     let fan = match a.stagger {
         None => blade_fan(&geo, dir, &speeds, a.modes)?,
         Some(deg) => {

@@ -85,9 +85,7 @@ pub fn campbell(
     out: &OutputArgs,
 ) -> Result<()> {
     let speeds = units::parse_speed_range(speeds)?;
-    if let Some(o) = orders.iter().find(|o| !(o.is_finite() && **o > 0.0)) {
-        anyhow::bail!("--orders: {o} is not a positive number");
-    }
+    let orders = &crate::parse::orders(orders)?;
     let opts = BladedCampbellOptions {
         n_modes: modes,
         orders: orders.to_vec(),

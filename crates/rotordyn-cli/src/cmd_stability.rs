@@ -28,8 +28,8 @@ pub struct StabilityArgs {
     /// Largest total cross-coupling of the sweep, N/m.
     #[arg(long)]
     pub q_max: f64,
-    /// Number of cross-coupling values from 0 to --q-max.
-    #[arg(long, default_value_t = 21)]
+    /// Number of cross-coupling values from 0 to --q-max, 2 to 10000.
+    #[arg(long, default_value_t = 21, value_parser = crate::parse::count_in::<2, 10000>)]
     pub count: usize,
     /// Stage for the anticipated cross-coupling: POWER_W:DIAMETER_M:HEIGHT_M[:DENSITY_RATIO]
     /// (repeat per impeller; density ratio = discharge/suction, default 1).
@@ -77,9 +77,9 @@ pub fn run(a: &StabilityArgs) -> Result<()> {
     crate::io::fe_system(&rotor, "stability")?;
     let model = rotor.model();
     let speed = units::parse_speed(&a.speed)?;
-    if !(a.q_max.is_finite() && a.q_max > 0.0) {
+    if !(a.q_max.is_finite() && a.q_max > 0.0 && a.q_max <= 1e30) {
         bail!(
-            "--q-max {}: must be a positive cross-coupling in N/m",
+            "--q-max {}: must be a positive cross-coupling in N/m, at most 1e30",
             a.q_max
         );
     }
@@ -136,11 +136,8 @@ fn write_files(dir: &Path, r: &StabilityResult) -> Result<()> {
             p.q_n_m, p.log_dec_forward, p.frequency_forward_rad_s, b, p.mac
         )?;
     }
-    let path = dir.join("stability.csv");
-    std::fs::write(&path, csv).with_context(|| format!("{}: cannot write", path.display()))?;
-    let path = dir.join("stability.svg");
-    std::fs::write(&path, stability_svg(r))
-        .with_context(|| format!("{}: cannot write", path.display()))
+    crate::io::write(dir, "stability.csv", &csv)?;
+    crate::io::write(dir, "stability.svg", &stability_svg(r))
 }
 
 fn stability_svg(r: &StabilityResult) -> String {

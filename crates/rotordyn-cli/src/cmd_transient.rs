@@ -46,8 +46,8 @@ pub struct TransientArgs {
     /// Fixed integration step (seconds, e.g. 1e-5 or 10us): no error control.
     #[arg(long, conflicts_with = "steps")]
     dt: Option<String>,
-    /// Fixed number of integration steps over the run (step = duration / N).
-    #[arg(long)]
+    /// Fixed number of integration steps over the run (step = duration / N), 1 to 1e9.
+    #[arg(long, value_parser = crate::parse::count_in::<1, 1_000_000_000>)]
     steps: Option<usize>,
     /// HHT-α numerical dissipation α ∈ [−1/3, 0].
     #[arg(long, default_value_t = -0.05, allow_negative_numbers = true)]
@@ -74,12 +74,16 @@ pub struct TransientArgs {
     /// speed, none for a run-up).
     #[arg(long)]
     discard_revs: Option<f64>,
-    /// Output samples per revolution at the top speed.
-    #[arg(long, default_value_t = 64)]
+    /// Output samples per revolution at the top speed, 4 to 4096.
+    #[arg(long, default_value_t = 64, value_parser = crate::parse::count_in::<4, 4096>)]
     samples_per_rev: usize,
     /// Also write the time histories as a compact binary file (time_histories.bin).
     #[arg(long)]
     binary: bool,
+    /// Run even when the estimate of the work (output samples, fixed steps, length of the
+    /// run) is above the limits that normally refuse it.
+    #[arg(long)]
+    force: bool,
     #[command(flatten)]
     output: OutputArgs,
 }
@@ -102,6 +106,45 @@ fn parse_seconds(text: &str, arg: &str) -> Result<f64> {
     }
 }
 
+/// Most output samples of a run without `--force` (8 bytes × channels × samples in memory).
+const MAX_SAMPLES: f64 = 2e7;
+/// Most fixed integration steps of a run without `--force`.
+const MAX_FIXED_STEPS: f64 = 1e8;
+/// Longest run without `--force`, s.
+const MAX_DURATION_S: f64 = 3600.0;
+
+/// Refuses a run whose estimated work cannot finish in reasonable time (unless `--force`).
+fn check_work(a: &TransientArgs, speed: &SpeedProfile, duration: f64) -> Result<()> {
+    if a.force {
+        return Ok(());
+    }
+    let top = match *speed {
+        SpeedProfile::Constant(w) => w,
+        SpeedProfile::Linear { from, to, .. } => from.max(to),
+    };
+    let samples = duration * top / (2.0 * std::f64::consts::PI) * a.samples_per_rev as f64;
+    if duration > MAX_DURATION_S {
+        bail!(
+            "the run is {duration:.4e} s long, above {MAX_DURATION_S} s: shorten --duration/--revs or add --force"
+        );
+    }
+    if samples > MAX_SAMPLES {
+        bail!(
+            "the run would record {samples:.3e} output samples (duration × revolutions per second × --samples-per-rev {}), above {MAX_SAMPLES:e}: shorten the run, lower --samples-per-rev or add --force",
+            a.samples_per_rev
+        );
+    }
+    let fixed = match (&a.dt, a.steps) {
+        (Some(d), _) => duration / parse_seconds(d, "--dt")?,
+        (None, Some(n)) => n as f64,
+        _ => 0.0,
+    };
+    if fixed > MAX_FIXED_STEPS {
+        bail!("the run would take {fixed:.3e} fixed steps, above {MAX_FIXED_STEPS:e}: give a longer --dt, fewer --steps or add --force");
+    }
+    Ok(())
+}
+
 /// Speed profile and duration from the arguments.
 fn profile(a: &TransientArgs) -> Result<(SpeedProfile, f64)> {
     match (&a.speed, &a.run_up) {
@@ -122,15 +165,8 @@ fn profile(a: &TransientArgs) -> Result<(SpeedProfile, f64)> {
             let Some((f, t)) = r.split_once(':') else {
                 bail!("--run-up '{r}': expected FROM:TO, e.g. 1000:6000rpm");
             };
-            let range = units::parse_speed_range(&format!("{f}:{t}:2"));
-            let (from, to) = match range {
-                Ok(v) => (v[0], v[1]),
-                // A coast-down has TO below FROM: parse the ends on their own.
-                Err(_) => (
-                    units::parse_speed(f).context("--run-up FROM")?,
-                    units::parse_speed(t).context("--run-up TO")?,
-                ),
-            };
+            // A unit on one end alone applies to the other, run-up or coast-down.
+            let (from, to) = units::parse_speed_ends(f, t).context("--run-up")?;
             if a.revs.is_some() {
                 bail!("--revs needs a constant --speed; give --duration for a run-up");
             }
@@ -214,6 +250,11 @@ fn simulate(rotor: &Rotor, opts: &TransientOptions) -> Result<TransientRun> {
 /// Runs the subcommand.
 pub fn run(a: &TransientArgs) -> Result<()> {
     let (speed, duration) = profile(a)?;
+    check_work(a, &speed, duration)?;
+    if let Some(dir) = &a.output.out {
+        // Claimed before the run: an interrupted run's manifest lands here.
+        out_dir(dir)?;
+    }
     let rotor = crate::io::load(&a.model)?;
     let method = method(a, duration, rotor.is_bladed())?;
     let unbalances = a

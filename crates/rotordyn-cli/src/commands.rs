@@ -48,9 +48,7 @@ pub fn example(name: &str, output: Option<&Path>) -> Result<()> {
         other => bail!("unknown example '{other}'; available: friswell, brsb"),
     };
     match output {
-        Some(p) => {
-            std::fs::write(p, text).with_context(|| format!("{}: cannot write", p.display()))?
-        }
+        Some(p) => rotordyn::output::atomic::write(p, text.as_bytes())?,
         None => out!("{text}"),
     }
     Ok(())
@@ -102,7 +100,7 @@ pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result
         return crate::cmd_bladed::modal(&rotor, speed, modes, out);
     }
     let sys = rotor.fe_for("modal")?;
-    let w = units::parse_speed(speed)?;
+    let w = units::parse_speed(speed).context("--speed")?;
     let r = analysis::modal(
         &sys,
         w,
@@ -130,15 +128,17 @@ pub fn campbell(
     orders: &[f64],
     out: &OutputArgs,
 ) -> Result<()> {
+    if let Some(dir) = &out.out {
+        // Claimed before the sweep: an interrupted run's manifest lands here.
+        out_dir(dir)?;
+    }
     let rotor = load(path)?;
     if rotor.is_bladed() {
         return crate::cmd_bladed::campbell(&rotor, speeds, modes, orders, out);
     }
     let sys = rotor.fe_for("campbell")?;
-    let speeds = units::parse_speed_range(speeds)?;
-    if let Some(o) = orders.iter().find(|o| !(o.is_finite() && **o > 0.0)) {
-        bail!("--orders: {o} is not a positive number");
-    }
+    let speeds = units::parse_speed_range(speeds).context("--speeds")?;
+    let orders = &crate::parse::orders(orders)?;
     let opts = CampbellOptions {
         n_modes: modes,
         orders: orders.to_vec(),
@@ -173,8 +173,10 @@ pub fn ucs(path: &Path, stiffness: &str, modes: usize, out: &OutputArgs) -> Resu
             .map(|((a, b), n)| (a, b, n)),
         _ => None,
     };
-    let Some((a, b, n)) = parsed.filter(|(a, b, n)| *a > 0.0 && b > a && *n >= 2) else {
-        bail!("--stiffness '{stiffness}': expected FROM:TO:COUNT in N/m with 0 < FROM < TO and COUNT ≥ 2");
+    let Some((a, b, n)) =
+        parsed.filter(|(a, b, n)| *a > 0.0 && b > a && *b <= 1e30 && (2..=10_000).contains(n))
+    else {
+        bail!("--stiffness '{stiffness}': expected FROM:TO:COUNT in N/m with 0 < FROM < TO ≤ 1e30 and COUNT from 2 to 10000");
     };
     let u = analysis::ucs(
         &sys,

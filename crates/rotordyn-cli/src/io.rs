@@ -8,6 +8,7 @@ use rotordyn::assembly::{Rotor, RotorSystem};
 
 /// Reads, validates and assembles a model file in the form it describes.
 pub fn load(path: &Path) -> Result<Rotor> {
+    crate::run_record::model_file(path);
     Ok(Rotor::from_file(path)?)
 }
 
@@ -21,16 +22,19 @@ pub fn fe_system<'a>(rotor: &'a Rotor, analysis: &str) -> Result<&'a RotorSystem
     Ok(sys)
 }
 
-/// Creates an output directory (and its parents).
+/// Creates an output directory (and its parents) and removes an earlier run's files from it.
 pub fn out_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir)
-        .with_context(|| format!("{}: cannot create directory", dir.display()))
+        .with_context(|| format!("{}: cannot create directory", dir.display()))?;
+    crate::run_record::claim_dir(dir)
 }
 
-/// Writes one output file into `dir`.
+/// Writes one output file into `dir`, whole or not at all (NaN in a CSV is refused).
 pub fn write(dir: &Path, name: &str, text: &str) -> Result<()> {
-    let p = dir.join(name);
-    std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))
+    Ok(rotordyn::output::atomic::write(
+        &dir.join(name),
+        text.as_bytes(),
+    )?)
 }
 
 /// Writes `text` to standard output; a closed pipe (output piped into `head`) ends the
@@ -47,8 +51,12 @@ pub fn emit(text: &str) {
     }
 }
 
-/// Prints pretty JSON on stdout.
+/// Prints pretty JSON on stdout; a result with a NaN or infinite number is refused (JSON
+/// would show it as null), naming the field.
 pub fn print_json(v: &impl serde::Serialize) -> Result<()> {
+    if let Some(at) = rotordyn::output::finite::first_non_finite(v) {
+        anyhow::bail!("the result is not finite at {at}; nothing printed");
+    }
     outln!("{}", serde_json::to_string_pretty(v)?);
     Ok(())
 }

@@ -26,6 +26,7 @@ mod cmd_unbalance;
 mod commands;
 mod io;
 mod parse;
+mod run_record;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -82,8 +83,8 @@ enum Command {
         /// Rotor speed (rpm by default; suffixes rpm, rad/s, hz).
         #[arg(long, default_value = "0")]
         speed: String,
-        /// Number of modes to report (after rigid-body modes).
-        #[arg(long, default_value_t = 12)]
+        /// Number of modes to report (after rigid-body modes), 1 to 500.
+        #[arg(long, default_value_t = 12, value_parser = parse::count_in::<1, 500>)]
         modes: usize,
         #[command(flatten)]
         output: OutputArgs,
@@ -95,10 +96,11 @@ enum Command {
         /// Speeds FROM:TO:COUNT, e.g. 0:6000rpm:61 (a unit on TO alone applies to FROM).
         #[arg(long)]
         speeds: String,
-        /// Number of mode tracks.
-        #[arg(long, default_value_t = 8)]
+        /// Number of mode tracks, 1 to 200.
+        #[arg(long, default_value_t = 8, value_parser = parse::count_in::<1, 200>)]
         modes: usize,
-        /// Excitation orders for critical speeds, comma separated (e.g. 1,2,0.5).
+        /// Excitation orders for critical speeds, comma separated (e.g. 1,2,0.5): each in
+        /// (0, 1000], none repeated, at most 32.
         #[arg(long, default_value = "1", value_delimiter = ',')]
         orders: Vec<f64>,
         #[command(flatten)]
@@ -122,8 +124,8 @@ enum Command {
         /// Stiffness range FROM:TO:COUNT in N/m, log spaced.
         #[arg(long, default_value = "1e6:1e10:41")]
         stiffness: String,
-        /// Number of critical speeds per stiffness.
-        #[arg(long, default_value_t = 4)]
+        /// Number of critical speeds per stiffness, 1 to 100.
+        #[arg(long, default_value_t = 4, value_parser = parse::count_in::<1, 100>)]
         modes: usize,
         #[command(flatten)]
         output: OutputArgs,
@@ -132,6 +134,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    run_record::handle_interrupt();
     let result = match cli.command {
         Command::Demo { out } => commands::demo(&out),
         Command::Example { name, output } => commands::example(&name, output.as_deref()),
@@ -162,7 +165,10 @@ fn main() -> ExitCode {
         } => commands::ucs(&model, &stiffness, modes, &output),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => {
+            run_record::finish(None);
+            ExitCode::SUCCESS
+        }
         Err(e) => {
             // The cause chain, leaving out causes the message above already quotes (the
             // library's I/O error prints its source, which anyhow would print again).
@@ -174,6 +180,7 @@ fn main() -> ExitCode {
                     msg.push_str(&c);
                 }
             }
+            run_record::finish(Some(&msg));
             eprintln!("error: {msg}");
             ExitCode::FAILURE
         }

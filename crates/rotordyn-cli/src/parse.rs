@@ -4,6 +4,7 @@
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::unbalance::Unbalance;
 use rotordyn::assembly::Dof;
+use rotordyn::error::show_number;
 use rotordyn::integrate::HarmonicForce;
 
 /// A finite number `text`, part `what` of option `arg` given as `whole`.
@@ -21,6 +22,79 @@ pub fn node(text: &str, arg: &str, whole: &str) -> Result<usize> {
     })
 }
 
+/// A whole number from `LO` to `HI` (a clap value parser: clap names the option and value).
+pub fn count_in<const LO: usize, const HI: usize>(
+    text: &str,
+) -> std::result::Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (LO..=HI).contains(&n) => Ok(n),
+        _ => Err(format!("must be a whole number from {LO} to {HI}")),
+    }
+}
+
+/// Largest length accepted for a geometry option, m.
+pub const MAX_LENGTH_M: f64 = 1e3;
+
+/// A length in m, `0 < L ≤ MAX_LENGTH_M` (a clap value parser).
+pub fn length_m(text: &str) -> std::result::Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 && v <= MAX_LENGTH_M => Ok(v),
+        _ => Err(format!(
+            "must be a length in m above 0 and at most {MAX_LENGTH_M}"
+        )),
+    }
+}
+
+/// A length in m, `0 ≤ L ≤ MAX_LENGTH_M` (a clap value parser).
+pub fn length_or_zero_m(text: &str) -> std::result::Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v == 0.0 => Ok(0.0),
+        _ => length_m(text).map_err(|_| format!("must be 0 or a length in m up to {MAX_LENGTH_M}")),
+    }
+}
+
+/// A material property (modulus in Pa, density in kg/m³) from 1e-30 to 1e30 (a clap value
+/// parser): the bounds of the model files, far outside any material, inside f64 products.
+pub fn material(text: &str) -> std::result::Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && (1e-30..=1e30).contains(&v) => Ok(v),
+        _ => Err("must be a number from 1e-30 to 1e30".into()),
+    }
+}
+
+/// Most excitation orders of a Campbell diagram.
+pub const MAX_ORDERS: usize = 32;
+/// Highest excitation order.
+pub const MAX_ORDER: f64 = 1000.0;
+
+/// Checks `--orders`: each finite in (0, MAX_ORDER], no value repeated, at most MAX_ORDERS.
+pub fn orders(orders: &[f64]) -> Result<Vec<f64>> {
+    if orders.len() > MAX_ORDERS {
+        bail!(
+            "--orders: {} orders given; at most {MAX_ORDERS} are allowed",
+            orders.len()
+        );
+    }
+    for (i, o) in orders.iter().enumerate() {
+        if !(o.is_finite() && *o > 0.0 && *o <= MAX_ORDER) {
+            bail!(
+                "--orders: {} is not an order in (0, {MAX_ORDER}]",
+                show_number(*o)
+            );
+        }
+        if orders[..i].contains(o) {
+            bail!(
+                "--orders: {} is given more than once; give each order once",
+                show_number(*o)
+            );
+        }
+    }
+    Ok(orders.to_vec())
+}
+
+/// Largest unbalance magnitude accepted, kg·m (a 1000 kg rotor 1 m off its axis).
+pub const MAX_UNBALANCE_KGM: f64 = 1e3;
+
 /// Parses `--unbalance NODE:MAGNITUDE_KGM[:PHASE_DEG]`.
 pub fn parse_unbalance(text: &str) -> Result<Unbalance> {
     let p: Vec<&str> = text.split(':').collect();
@@ -28,8 +102,11 @@ pub fn parse_unbalance(text: &str) -> Result<Unbalance> {
         bail!("--unbalance '{text}': expected NODE:MAGNITUDE_KGM[:PHASE_DEG], e.g. 2:1e-4:0");
     }
     let magnitude_kg_m = number(p[1], "--unbalance", text, "MAGNITUDE_KGM")?;
-    if magnitude_kg_m < 0.0 {
-        bail!("--unbalance '{text}': MAGNITUDE_KGM must be ≥ 0 (kg·m)");
+    if !(0.0..=MAX_UNBALANCE_KGM).contains(&magnitude_kg_m) {
+        bail!(
+            "--unbalance '{text}': MAGNITUDE_KGM {} must be from 0 to {MAX_UNBALANCE_KGM} kg·m",
+            show_number(magnitude_kg_m)
+        );
     }
     Ok(Unbalance {
         node: node(p[0], "--unbalance", text)?,
@@ -58,6 +135,9 @@ pub fn parse_node_dof(text: &str, arg: &str) -> Result<(usize, Dof)> {
     Ok((node(n, arg, text)?, dof(d, arg, text)?))
 }
 
+/// Largest harmonic force amplitude, N (N·m).
+pub const MAX_FORCE: f64 = 1e12;
+
 /// Parses `--force NODE:DOF:AMPLITUDE:FREQUENCY[:PHASE_DEG]`: F = A cos(ω t + φ), A in N
 /// (N·m on rx, ry, rz) 0-peak, ω with a unit (`25hz`, `157rad/s`, `1500rpm`).
 pub fn parse_harmonic(text: &str) -> Result<HarmonicForce> {
@@ -77,10 +157,17 @@ pub fn parse_harmonic(text: &str) -> Result<HarmonicForce> {
     }
     let frequency_rad_s = rotordyn::units::parse_speed(&f)
         .with_context(|| format!("{ARG} '{text}': FREQUENCY '{}'", p[3]))?;
+    let amplitude = number(p[2], ARG, text, "AMPLITUDE")?;
+    if amplitude.abs() > MAX_FORCE {
+        bail!(
+            "{ARG} '{text}': AMPLITUDE {} must be at most {MAX_FORCE:e} N in size",
+            show_number(amplitude)
+        );
+    }
     Ok(HarmonicForce {
         node: node(p[0], ARG, text)?,
         dof: dof(p[1], ARG, text)?,
-        amplitude: number(p[2], ARG, text, "AMPLITUDE")?,
+        amplitude,
         frequency_rad_s,
         phase_deg: match p.get(4) {
             Some(s) => number(s, ARG, text, "PHASE_DEG")?,
@@ -92,6 +179,29 @@ pub fn parse_harmonic(text: &str) -> Result<HarmonicForce> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn counts_orders_and_magnitudes_are_bounded_with_the_limit_named() {
+        assert_eq!(count_in::<2, 10>("5"), Ok(5));
+        let e = count_in::<2, 10000>("18446744073709551615").unwrap_err();
+        assert!(e.contains("from 2 to 10000"), "{e}");
+        assert!(count_in::<1, 10>("0").is_err());
+        assert!(length_m("1e308").unwrap_err().contains("at most 1000"));
+        assert!(length_m("0").is_err() && length_or_zero_m("0").is_ok());
+        assert!(material("1e-300").is_err() && material("7800").is_ok());
+        let e = format!("{:#}", orders(&[1.0; 100]).unwrap_err());
+        assert!(e.contains("100 orders given; at most 32"), "{e}");
+        let e = format!("{:#}", orders(&[1.0, 2.0, 1.0]).unwrap_err());
+        assert!(e.contains("1 is given more than once"), "{e}");
+        assert_eq!(orders(&[1.0, 0.5]).unwrap(), vec![1.0, 0.5]);
+        let e = format!("{:#}", parse_unbalance("4:1e308:0").unwrap_err());
+        assert!(
+            e.contains("MAGNITUDE_KGM 1e308 must be from 0 to 1000"),
+            "{e}"
+        );
+        let e = format!("{:#}", parse_harmonic("3:y:1e300:25hz").unwrap_err());
+        assert!(e.contains("AMPLITUDE"), "{e}");
+    }
 
     #[test]
     fn harmonic_forces_parse_with_units_and_reject_bare_frequencies() {
@@ -114,6 +224,30 @@ mod tests {
         ] {
             let e = format!("{:#}", parse_harmonic(bad).unwrap_err());
             assert!(e.contains(needle), "{bad}: {e}");
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig { cases: 300, failure_persistence: None, ..Default::default() })]
+
+        /// Arbitrary option values: Ok or a clean Err, never a panic.
+        #[test]
+        fn option_parsers_never_panic(s in "\\PC{0,40}") {
+            let _ = parse_unbalance(&s);
+            let _ = parse_harmonic(&s);
+            let _ = parse_node_dof(&s, "--probe");
+            let _ = count_in::<1, 100>(&s);
+            let _ = length_m(&s);
+            let _ = material(&s);
+        }
+
+        /// Colon-separated numbers in hostile ranges: the parsed values stay bounded.
+        #[test]
+        fn unbalances_stay_bounded(n in 0usize..5, m in proptest::prelude::any::<f64>(), p in proptest::prelude::any::<f64>()) {
+            if let Ok(u) = parse_unbalance(&format!("{n}:{m}:{p}")) {
+                proptest::prop_assert!((0.0..=MAX_UNBALANCE_KGM).contains(&u.magnitude_kg_m));
+                proptest::prop_assert!(u.phase_deg.is_finite());
+            }
         }
     }
 }

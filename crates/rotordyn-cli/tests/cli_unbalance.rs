@@ -212,7 +212,7 @@ fn bad_arguments_fail_cleanly() {
     );
     fails(
         &[&["unbalance", &m, "--unbalance", "2:-1:0"][..], &s].concat(),
-        "≥ 0",
+        "MAGNITUDE_KGM -1 must be from 0 to 1000",
     );
     fails(
         &[&["unbalance", &m, "--unbalance", "99:1e-4:0"][..], &s].concat(),

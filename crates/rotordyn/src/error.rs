@@ -72,3 +72,13 @@ impl Error {
         }
     }
 }
+
+/// A number as a message shows it: plain when moderate, in exponent form when very large or
+/// small (`1e308`, not 309 digits).
+pub fn show_number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && (v.abs() >= 1e7 || v.abs() < 1e-4) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}

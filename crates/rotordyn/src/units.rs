@@ -60,13 +60,53 @@ fn split_unit(text: &str) -> Result<(f64, Option<SpeedUnit>)> {
     Ok((value, unit))
 }
 
-/// Parses one speed; a bare number is rpm. Returns rad/s.
-pub fn parse_speed(text: &str) -> Result<f64> {
-    let (v, u) = split_unit(text)?;
-    Ok(v * u.unwrap_or(SpeedUnit::Rpm).to_rad_s())
+/// Highest speed accepted anywhere, rad/s (≈ 9.5 million rpm: ten times the fastest
+/// turbomachines; beyond it the speed-squared terms leave the range of the solvers).
+pub const MAX_SPEED_RAD_S: f64 = 1e6;
+/// Lowest non-zero speed accepted, rad/s (one revolution in about 72 days): smaller
+/// speeds make run lengths in revolutions and sample spacings overflow.
+pub const MIN_SPEED_RAD_S: f64 = 1e-6;
+/// Most points of a speed range (a range is one eigen-solution or solve per point).
+pub const MAX_RANGE_COUNT: usize = 100_000;
+
+/// Checks a speed in rad/s read from `text` against the accepted bounds.
+fn bounded(text: &str, w: f64) -> Result<f64> {
+    if w > MAX_SPEED_RAD_S {
+        return Err(Error::Argument(format!(
+            "speed '{text}' = {w:.4e} rad/s: above the highest accepted speed {MAX_SPEED_RAD_S:e} rad/s ({:.3e} rpm)",
+            rad_s_to_rpm(MAX_SPEED_RAD_S)
+        )));
+    }
+    if w > 0.0 && w < MIN_SPEED_RAD_S {
+        return Err(Error::Argument(format!(
+            "speed '{text}' = {w:.4e} rad/s: give 0 or at least {MIN_SPEED_RAD_S:e} rad/s"
+        )));
+    }
+    Ok(w)
 }
 
-/// Parses `FROM:TO:COUNT` (a unit on TO alone applies to FROM too). Returns rad/s values.
+/// Parses one speed; a bare number is rpm. Returns rad/s, 0 or within
+/// [`MIN_SPEED_RAD_S`, `MAX_SPEED_RAD_S`].
+pub fn parse_speed(text: &str) -> Result<f64> {
+    let (v, u) = split_unit(text)?;
+    bounded(text, v * u.unwrap_or(SpeedUnit::Rpm).to_rad_s())
+}
+
+/// Parses the two ends `FROM`, `TO` of a range or run-up: a unit on either end alone
+/// applies to the other; bare ends are rpm. Returns (from, to) in rad/s, in any order.
+pub fn parse_speed_ends(from: &str, to: &str) -> Result<(f64, f64)> {
+    let (a, ua) = split_unit(from)?;
+    let (b, ub) = split_unit(to)?;
+    let unit_from = ua.or(ub).unwrap_or(SpeedUnit::Rpm);
+    let unit_to = ub.or(ua).unwrap_or(SpeedUnit::Rpm);
+    Ok((
+        bounded(from, a * unit_from.to_rad_s())?,
+        bounded(to, b * unit_to.to_rad_s())?,
+    ))
+}
+
+/// Parses `FROM:TO:COUNT` (a unit on one end alone applies to the other too; COUNT at most
+/// [`MAX_RANGE_COUNT`]). Returns rad/s values.
 pub fn parse_speed_range(text: &str) -> Result<Vec<f64>> {
     let parts: Vec<&str> = text.split(':').collect();
     if parts.len() != 3 {
@@ -74,8 +114,6 @@ pub fn parse_speed_range(text: &str) -> Result<Vec<f64>> {
             "speed range '{text}': expected FROM:TO:COUNT, e.g. 0:6000rpm:61"
         )));
     }
-    let (from, uf) = split_unit(parts[0])?;
-    let (to, ut) = split_unit(parts[1])?;
     let count: usize = parts[2].trim().parse().map_err(|_| {
         Error::Argument(format!(
             "speed range '{text}': COUNT '{}' must be a whole number ≥ 1",
@@ -87,10 +125,12 @@ pub fn parse_speed_range(text: &str) -> Result<Vec<f64>> {
             "speed range '{text}': COUNT must be ≥ 1"
         )));
     }
-    let unit_to = ut.unwrap_or(SpeedUnit::Rpm);
-    let unit_from = uf.or(ut).unwrap_or(SpeedUnit::Rpm);
-    let a = from * unit_from.to_rad_s();
-    let b = to * unit_to.to_rad_s();
+    if count > MAX_RANGE_COUNT {
+        return Err(Error::Argument(format!(
+            "speed range '{text}': COUNT {count} is above the limit {MAX_RANGE_COUNT}"
+        )));
+    }
+    let (a, b) = parse_speed_ends(parts[0], parts[1])?;
     if b < a {
         return Err(Error::Argument(format!(
             "speed range '{text}': TO must not be below FROM"
@@ -144,5 +184,37 @@ mod tests {
         assert!(parse_speed_range("0:10").is_err());
         assert!(parse_speed_range("0:10:0").is_err());
         assert!(parse_speed_range("10:0:5").is_err());
+        // A unit on FROM alone applies to TO; units on both ends stay as written.
+        assert_eq!(parse_speed_range("10rad/s:20:2").unwrap(), vec![10.0, 20.0]);
+        let (f, t) = parse_speed_ends("600", "300rad/s").unwrap();
+        assert!(
+            (f - 600.0).abs() < 1e-12 && (t - 300.0).abs() < 1e-12,
+            "{f} {t}"
+        );
+        let (f, t) = parse_speed_ends("100", "50hz").unwrap();
+        assert!((f - 200.0 * std::f64::consts::PI).abs() < 1e-9, "{f} {t}");
+        let (f, _) = parse_speed_ends("60rpm", "50hz").unwrap();
+        assert!((f - 2.0 * std::f64::consts::PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bounds_name_the_value_and_the_limit() {
+        for (bad, needle) in [
+            (
+                "0:6000rpm:4294967296",
+                "COUNT 4294967296 is above the limit",
+            ),
+            ("1e308:1e308:2", "above the highest accepted speed"),
+            ("0:1e308:3", "above the highest accepted speed"),
+            ("0:6000rpm:18446744073709551616", "whole number"),
+        ] {
+            let e = parse_speed_range(bad).unwrap_err().to_string();
+            assert!(e.contains(needle), "{bad}: {e}");
+        }
+        let e = parse_speed("1e-300").unwrap_err().to_string();
+        assert!(e.contains("at least 1e-6 rad/s"), "{e}");
+        assert_eq!(parse_speed("0").unwrap(), 0.0);
+        assert!(parse_speed("1e308").is_err());
+        assert!(parse_speed_range(&format!("0:100:{MAX_RANGE_COUNT}")).is_ok());
     }
 }

@@ -50,7 +50,9 @@ pub fn balance(a: &mut Mat<f64>) -> Vec<f64> {
                     r += a[(i, j)].abs();
                 }
             }
-            if c == 0.0 || r == 0.0 {
+            // Sums that overflowed (or NaN) cannot be balanced: the doubling loops below
+            // would never end on an infinite sum. Such a matrix is refused by the caller.
+            if c == 0.0 || r == 0.0 || !c.is_finite() || !r.is_finite() {
                 continue;
             }
             let mut f = 1.0;
@@ -94,6 +96,15 @@ pub fn dense_quadratic_eigen(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result
             a[(n + i, j)] = -mk[(i, j)];
             a[(n + i, n + j)] = -md[(i, j)];
         }
+    }
+    if let Some(v) = (0..2 * n)
+        .flat_map(|i| (0..2 * n).map(move |j| (i, j)))
+        .map(|(i, j)| a[(i, j)])
+        .find(|v| !v.is_finite())
+    {
+        return Err(Error::Numerical(format!(
+            "the state matrix M⁻¹K, M⁻¹D has an entry {v}: the model's stiffness, damping or mass values overflow (check extreme E, rho, bearing coefficients or damping)"
+        )));
     }
     let scale = balance(&mut a);
     let evd = a
@@ -227,6 +238,17 @@ pub fn block_quadratic_eigen(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn balance_ends_on_infinite_sums() {
+        let mut a = Mat::<f64>::zeros(3, 3);
+        a[(0, 1)] = f64::MAX;
+        a[(0, 2)] = f64::MAX;
+        a[(1, 0)] = 1.0;
+        a[(2, 0)] = 1e-300;
+        let d = balance(&mut a);
+        assert!(d.iter().all(|v| v.is_finite()), "{d:?}");
+    }
 
     #[test]
     fn undamped_symmetric_matches_the_state_matrix() {

@@ -4,6 +4,9 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 
 use super::checks::{non_negative, positive};
+
+/// Most elements one `[[shaft]]` section may be divided into.
+pub const MAX_SECTION_ELEMENTS: i64 = 1000;
 use super::{
     Bearing, BearingKind, Coefficient, Disk, DofSelection, Material, Model, PointMass, ShaftElement,
 };
@@ -268,8 +271,13 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
     let mut shaft = Vec::new();
     for (i, s) in f.shaft.iter().enumerate() {
         let loc = format!("{origin}: shaft section {i}");
-        if s.elements < 1 {
-            return Err(Error::invalid(&loc, "elements", s.elements, "must be ≥ 1"));
+        if !(1..=MAX_SECTION_ELEMENTS).contains(&s.elements) {
+            return Err(Error::invalid(
+                &loc,
+                "elements",
+                s.elements,
+                format!("must be from 1 to {MAX_SECTION_ELEMENTS}"),
+            ));
         }
         let (odr, idr) = (s.od_right.unwrap_or(s.od), s.id_right.unwrap_or(s.id));
         positive(&loc, "length", s.length)?;

@@ -246,6 +246,10 @@ fn penalty(
     })
 }
 
+/// Highest SFD oil viscosity accepted, Pa·s: a hundred times the thickest oils; above it the
+/// film damping makes the transient so stiff that no integrator finishes.
+pub const MAX_VISCOSITY_PA_S: f64 = 100.0;
+
 fn sfd(s: &SfdIn, loc: &str) -> Result<SfdSpec> {
     for (f, v) in [
         ("radius", s.radius),
@@ -254,6 +258,16 @@ fn sfd(s: &SfdIn, loc: &str) -> Result<SfdSpec> {
         ("viscosity", s.viscosity),
     ] {
         positive(loc, f, v)?;
+    }
+    if s.viscosity > MAX_VISCOSITY_PA_S {
+        return Err(Error::invalid(
+            loc,
+            "viscosity",
+            crate::error::show_number(s.viscosity),
+            format!(
+                "must be at most {MAX_VISCOSITY_PA_S} Pa·s (squeeze-film oils: 0.001 to 1 Pa·s)"
+            ),
+        ));
     }
     let film = match s.film.as_deref() {
         None | Some("pi") => Film::Pi,

@@ -92,6 +92,10 @@ fn check_bearing(origin: &str, i: usize, b: &Bearing, model: &Model) -> Result<(
     Ok(())
 }
 
+/// Most shaft elements of a model (30 000 DOFs: banded solves stay fast, dense
+/// eigen-solutions of larger blocks would not finish).
+pub const MAX_SHAFT_ELEMENTS: usize = 5000;
+
 impl Model {
     /// Checks every value and reference; `origin` names the source in messages.
     pub fn validate(&self, origin: &str) -> Result<()> {
@@ -115,6 +119,14 @@ impl Model {
                 "lateral/torsion/axial",
                 "all false",
                 "keep at least one group",
+            ));
+        }
+        if self.shaft.len() > MAX_SHAFT_ELEMENTS {
+            return Err(Error::invalid(
+                origin,
+                "shaft",
+                format!("{} elements", self.shaft.len()),
+                format!("a model may have at most {MAX_SHAFT_ELEMENTS} shaft elements"),
             ));
         }
         let ns = self.n_shaft_nodes();

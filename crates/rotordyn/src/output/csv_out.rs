@@ -9,17 +9,15 @@ use crate::assembly::{Dof, DofMap};
 use crate::error::{Error, Result};
 use crate::output::table::{kind_name, whirl_name};
 
-fn writer(path: &Path) -> Result<csv::Writer<std::fs::File>> {
-    csv::Writer::from_path(path)
-        .map_err(|e| Error::Argument(format!("{}: cannot write: {e}", path.display())))
+fn writer(_path: &Path) -> Result<csv::Writer<Vec<u8>>> {
+    Ok(super::atomic::csv_writer())
 }
 
-fn done(w: &mut csv::Writer<std::fs::File>, path: &Path) -> Result<()> {
-    w.flush()
-        .map_err(|e| Error::Argument(format!("{}: cannot write: {e}", path.display())))
+fn done(w: csv::Writer<Vec<u8>>, path: &Path) -> Result<()> {
+    super::atomic::finish_csv(w, path)
 }
 
-fn row(w: &mut csv::Writer<std::fs::File>, path: &Path, cells: &[String]) -> Result<()> {
+fn row(w: &mut csv::Writer<Vec<u8>>, path: &Path, cells: &[String]) -> Result<()> {
     w.write_record(cells)
         .map_err(|e| Error::Argument(format!("{}: cannot write: {e}", path.display())))
 }
@@ -59,7 +57,7 @@ pub fn write_modal(dir: &Path, r: &ModalResult, dofs: &DofMap) -> Result<()> {
             ],
         )?;
     }
-    done(&mut w, &p)?;
+    done(w, &p)?;
     let p = dir.join("mode_shapes.csv");
     let mut w = writer(&p)?;
     let mut header = vec!["mode".to_string(), "node".into(), "z_m".into()];
@@ -70,8 +68,9 @@ pub fn write_modal(dir: &Path, r: &ModalResult, dofs: &DofMap) -> Result<()> {
     row(&mut w, &p, &header)?;
     for (i, m) in r.modes.iter().enumerate() {
         for node in 0..dofs.n_nodes() {
-            let z = dofs.node_z.get(node).copied().unwrap_or(f64::NAN);
-            let mut cells = vec![i.to_string(), node.to_string(), z.to_string()];
+            // Support (pedestal) nodes have no position on the shaft: their z is left empty.
+            let z = dofs.node_z.get(node).map_or(String::new(), f64::to_string);
+            let mut cells = vec![i.to_string(), node.to_string(), z];
             for d in Dof::ALL {
                 match dofs.get(node, d) {
                     Some(g) => {
@@ -87,7 +86,7 @@ pub fn write_modal(dir: &Path, r: &ModalResult, dofs: &DofMap) -> Result<()> {
             row(&mut w, &p, &cells)?;
         }
     }
-    done(&mut w, &p)
+    done(w, &p)
 }
 
 /// Writes `campbell.csv` (speed × mode frequencies and log decs) and `critical_speeds.csv`.
@@ -115,7 +114,7 @@ pub fn write_campbell(dir: &Path, c: &CampbellResult) -> Result<()> {
         }
         row(&mut w, &p, &cells)?;
     }
-    done(&mut w, &p)?;
+    done(w, &p)?;
     let p = dir.join("critical_speeds.csv");
     let mut w = writer(&p)?;
     row(
@@ -147,7 +146,7 @@ pub fn write_campbell(dir: &Path, c: &CampbellResult) -> Result<()> {
             ],
         )?;
     }
-    done(&mut w, &p)
+    done(w, &p)
 }
 
 /// Writes `ucs.csv` (stiffness × critical speeds).
@@ -162,5 +161,5 @@ pub fn write_ucs(dir: &Path, u: &UcsResult) -> Result<()> {
         cells.extend(u.critical_speeds_rad_s.iter().map(|m| m[i].to_string()));
         row(&mut w, &p, &cells)?;
     }
-    done(&mut w, &p)
+    done(w, &p)
 }

@@ -13,12 +13,12 @@ fn csv_err(path: &Path, e: impl std::fmt::Display) -> Error {
 }
 
 pub(crate) fn write_csv(path: &Path, header: &[String], rows: &[Vec<String>]) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| csv_err(path, e))?;
+    let mut w = super::atomic::csv_writer();
     w.write_record(header).map_err(|e| csv_err(path, e))?;
     for r in rows {
         w.write_record(r).map_err(|e| csv_err(path, e))?;
     }
-    w.flush().map_err(|e| csv_err(path, e))
+    super::atomic::finish_csv(w, path)
 }
 
 fn sci(v: f64) -> String {

@@ -1,7 +1,9 @@
 //! Output of analysis results: tables for people, CSV, and SVG plots.
 
+pub mod atomic;
 pub mod bladed_plots;
 pub mod csv_out;
+pub mod finite;
 pub mod forced;
 pub mod plots;
 pub mod run_up_out;

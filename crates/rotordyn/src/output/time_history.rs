@@ -4,7 +4,7 @@
 //! `b"RDYNTH01"` (8 bytes), u32 number of columns C, u64 number of rows R, then C column names
 //! (u32 byte length + UTF-8 each), then R rows of C f64 values.
 
-use std::io::{BufWriter, Read, Write};
+use std::io::{Read, Write};
 use std::path::Path;
 
 use crate::analysis::transient::TransientRun;
@@ -17,22 +17,33 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Argument(format!("{}: cannot write: {e}", path.display()))
 }
 
+/// The column stem and displacement unit of a coordinate: FE names (`node 2 x`) and the
+/// lumped model's (`x2`) both become `node_2_x` in m; angles (`rz`, `rx`, `ry`, lumped `phi`)
+/// are in rad.
+fn column_stem(name: &str) -> (String, &'static str) {
+    let b = name.as_bytes();
+    if b.len() == 2 && matches!(b[0], b'x' | b'y') && b[1].is_ascii_digit() {
+        return (format!("node_{}_{}", b[1] as char, b[0] as char), "m");
+    }
+    if name == "phi" {
+        return ("phi".into(), "rad");
+    }
+    let stem = name.replace(' ', "_");
+    let angle = ["_rx", "_ry", "_rz"].iter().any(|s| stem.ends_with(s));
+    (stem, if angle { "rad" } else { "m" })
+}
+
 /// Column names of the time-history files: time, angle, speed, then q and v per coordinate.
 fn columns(run: &TransientRun) -> Vec<String> {
-    let clean = |s: &str| s.replace(' ', "_");
     let mut c = vec!["time_s".into(), "angle_rad".into(), "speed_rad_s".into()];
-    c.extend(
-        run.result
-            .dof_names
-            .iter()
-            .map(|n| format!("{}_m", clean(n))),
-    );
-    c.extend(
-        run.result
-            .dof_names
-            .iter()
-            .map(|n| format!("{}_vel_m_s", clean(n))),
-    );
+    let stems: Vec<(String, &str)> = run
+        .result
+        .dof_names
+        .iter()
+        .map(|n| column_stem(n))
+        .collect();
+    c.extend(stems.iter().map(|(s, u)| format!("{s}_{u}")));
+    c.extend(stems.iter().map(|(s, u)| format!("{s}_vel_{u}_s")));
     c
 }
 
@@ -46,8 +57,8 @@ fn row_values(run: &TransientRun, k: usize, row: &mut Vec<f64>) {
 
 /// Writes `time_histories.csv`: time, rotor angle, speed, displacements and velocities.
 pub fn write_time_histories_csv(path: &Path, run: &TransientRun) -> Result<()> {
-    let f = std::fs::File::create(path).map_err(|e| io_err(path, e))?;
-    let mut w = BufWriter::new(f);
+    let mut file = super::atomic::AtomicFile::create(path)?;
+    let w = file.writer();
     writeln!(w, "{}", columns(run).join(",")).map_err(|e| io_err(path, e))?;
     let mut row = vec![];
     let mut line = String::new();
@@ -62,13 +73,13 @@ pub fn write_time_histories_csv(path: &Path, run: &TransientRun) -> Result<()> {
         }
         writeln!(w, "{line}").map_err(|e| io_err(path, e))?;
     }
-    w.flush().map_err(|e| io_err(path, e))
+    file.commit()
 }
 
 /// Writes the binary time-history file (layout in the module documentation).
 pub fn write_time_histories_binary(path: &Path, run: &TransientRun) -> Result<()> {
-    let f = std::fs::File::create(path).map_err(|e| io_err(path, e))?;
-    let mut w = BufWriter::new(f);
+    let mut file = super::atomic::AtomicFile::create(path)?;
+    let w = file.writer();
     let cols = columns(run);
     let mut head = BINARY_MAGIC.to_vec();
     head.extend((cols.len() as u32).to_le_bytes());
@@ -88,7 +99,7 @@ pub fn write_time_histories_binary(path: &Path, run: &TransientRun) -> Result<()
         }
         w.write_all(&bytes).map_err(|e| io_err(path, e))?;
     }
-    w.flush().map_err(|e| io_err(path, e))
+    file.commit()
 }
 
 /// Reads a binary time-history file: column names and rows.
@@ -131,4 +142,17 @@ pub fn read_time_histories_binary(path: &Path) -> Result<(Vec<String>, Vec<Vec<f
         );
     }
     Ok((names, rows))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lumped_and_fe_coordinates_share_one_column_naming() {
+        assert_eq!(column_stem("x2"), ("node_2_x".to_string(), "m"));
+        assert_eq!(column_stem("node 2 x"), ("node_2_x".to_string(), "m"));
+        assert_eq!(column_stem("node 3 rz"), ("node_3_rz".to_string(), "rad"));
+        assert_eq!(column_stem("phi"), ("phi".to_string(), "rad"));
+    }
 }

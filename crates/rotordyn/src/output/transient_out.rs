@@ -116,7 +116,7 @@ pub fn transient_table(s: &TransientSummary) -> String {
 
 /// Writes `poincare.csv`: once-per-revolution samples of every orbit.
 pub fn write_poincare_csv(path: &Path, post: &TransientPost) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| io_err(path, e))?;
+    let mut w = super::atomic::csv_writer();
     w.write_record(["orbit", "revolution", "time_s", "x_m", "y_m"])
         .map_err(|e| io_err(path, e))?;
     for (c, s) in post.summary.channels.iter().zip(&post.signals) {
@@ -132,12 +132,12 @@ pub fn write_poincare_csv(path: &Path, post: &TransientPost) -> Result<()> {
             .map_err(|e| io_err(path, e))?;
         }
     }
-    w.flush().map_err(|e| io_err(path, e))
+    super::atomic::finish_csv(w, path)
 }
 
 /// Writes `spectra.csv`: the steady-window spectra (0-peak amplitudes) of every orbit.
 pub fn write_spectra_csv(path: &Path, post: &TransientPost) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| io_err(path, e))?;
+    let mut w = super::atomic::csv_writer();
     let mut head = vec!["frequency_hz".to_string()];
     for c in &post.summary.channels {
         let l = c.label.replace(' ', "_");
@@ -146,7 +146,7 @@ pub fn write_spectra_csv(path: &Path, post: &TransientPost) -> Result<()> {
     }
     w.write_record(&head).map_err(|e| io_err(path, e))?;
     let Some(first) = post.signals.first() else {
-        return w.flush().map_err(|e| io_err(path, e));
+        return super::atomic::finish_csv(w, path);
     };
     for (k, f) in first.x_spectrum.frequencies_hz.iter().enumerate() {
         let mut row = vec![f.to_string()];
@@ -156,7 +156,7 @@ pub fn write_spectra_csv(path: &Path, post: &TransientPost) -> Result<()> {
         }
         w.write_record(&row).map_err(|e| io_err(path, e))?;
     }
-    w.flush().map_err(|e| io_err(path, e))
+    super::atomic::finish_csv(w, path)
 }
 
 /// Orbit (y against x) of one recorded orbit: the whole run faint, the steady window solid,
@@ -372,7 +372,7 @@ pub fn write_transient(
     let mut names = vec![];
     let mut put = |name: String, text: String| -> Result<()> {
         let p = dir.join(&name);
-        std::fs::write(&p, text).map_err(|e| io_err(&p, e))?;
+        super::atomic::write(&p, text.as_bytes())?;
         names.push(name);
         Ok(())
     };
