@@ -41,8 +41,10 @@ pub struct TransientArgs {
     #[arg(long, default_value_t = 1e-6)]
     rtol: f64,
     /// Absolute tolerance on displacements, m (velocities get 1000 × this per second).
-    #[arg(long, default_value_t = 1e-9)]
-    atol: f64,
+    /// Default: 1e-9 m, or 1e-6 × the smallest clearance of the model's nonlinear elements
+    /// when that is smaller; the value used is reported with the results.
+    #[arg(long)]
+    atol: Option<f64>,
     /// Fixed integration step (seconds, e.g. 1e-5 or 10us): no error control.
     #[arg(long, conflicts_with = "steps")]
     dt: Option<String>,
@@ -184,8 +186,42 @@ fn profile(a: &TransientArgs) -> Result<(SpeedProfile, f64)> {
     }
 }
 
-fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
-    for (name, v) in [("--rtol", a.rtol), ("--atol", a.atol)] {
+/// Default absolute tolerance when none is given, m.
+const DEFAULT_ATOL_M: f64 = 1e-9;
+
+/// The smallest positive `clearance` (any key containing it) in a serialized value.
+fn smallest_clearance(v: &serde_json::Value) -> Option<f64> {
+    match v {
+        serde_json::Value::Object(m) => m
+            .iter()
+            .filter_map(|(k, x)| match x.as_f64() {
+                Some(c) if k.contains("clearance") && c > 0.0 => Some(c),
+                _ => smallest_clearance(x),
+            })
+            .reduce(f64::min),
+        serde_json::Value::Array(a) => a.iter().filter_map(smallest_clearance).reduce(f64::min),
+        _ => None,
+    }
+}
+
+/// The absolute tolerance of the run and where it comes from: `--atol`, else 1e-9 m, or
+/// 1e-6 × the smallest clearance of a nonlinear element if smaller (film and contact forces
+/// change on the scale of the clearance; 1e-6 of it keeps eccentricity ratios to ~1e-6).
+fn absolute_tolerance(a: &TransientArgs, rotor: &Rotor) -> Result<(f64, String)> {
+    if let Some(v) = a.atol {
+        return Ok((v, "--atol".into()));
+    }
+    let specs = serde_json::to_value(&rotor.model().nonlinear)?;
+    Ok(match smallest_clearance(&specs) {
+        Some(c) if 1e-6 * c < DEFAULT_ATOL_M => {
+            (1e-6 * c, format!("1e-6 × the smallest clearance {c:e} m"))
+        }
+        _ => (DEFAULT_ATOL_M, "default".into()),
+    })
+}
+
+fn method(a: &TransientArgs, duration: f64, bladed: bool, atol: f64) -> Result<Method> {
+    for (name, v) in [("--rtol", a.rtol), ("--atol", atol)] {
         if !(v.is_finite() && v > 0.0) {
             bail!("{name} {v}: must be a finite number > 0");
         }
@@ -207,8 +243,8 @@ fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
     match name.as_str() {
         "dopri" | "dopri5" | "rk45" => Ok(Method::Dopri(DopriOptions {
             rtol: a.rtol,
-            atol: a.atol,
-            atol_v: 1e3 * a.atol,
+            atol,
+            atol_v: 1e3 * atol,
             fixed_step: fixed,
             ..Default::default()
         })),
@@ -219,8 +255,8 @@ fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
             Ok(Method::Hht(HhtOptions {
                 alpha: a.alpha,
                 rtol: a.rtol,
-                atol: a.atol,
-                atol_v: 1e3 * a.atol,
+                atol,
+                atol_v: 1e3 * atol,
                 fixed_step: fixed,
                 lagged_force: a.lagged_force,
                 ..Default::default()
@@ -228,8 +264,8 @@ fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
         }
         "sdirk" | "esdirk" => Ok(Method::Sdirk(SdirkOptions {
             rtol: a.rtol,
-            atol: a.atol,
-            atol_v: 1e3 * a.atol,
+            atol,
+            atol_v: 1e3 * atol,
             fixed_step: fixed,
             ..Default::default()
         })),
@@ -256,7 +292,8 @@ pub fn run(a: &TransientArgs) -> Result<()> {
         out_dir(dir)?;
     }
     let rotor = crate::io::load(&a.model)?;
-    let method = method(a, duration, rotor.is_bladed())?;
+    let (atol, atol_from) = absolute_tolerance(a, &rotor)?;
+    let method = method(a, duration, rotor.is_bladed(), atol)?;
     let unbalances = a
         .unbalances
         .iter()
@@ -296,9 +333,15 @@ pub fn run(a: &TransientArgs) -> Result<()> {
         },
     )?;
     if a.output.json {
-        print_json(&post.summary)?;
+        let mut v = serde_json::to_value(&post.summary)?;
+        if let Some(o) = v.as_object_mut() {
+            o.insert("absolute_tolerance_m".into(), atol.into());
+            o.insert("absolute_tolerance_from".into(), atol_from.into());
+        }
+        print_json(&v)?;
     } else {
         out!("{}", transient_out::transient_table(&post.summary));
+        outln!("absolute tolerance {atol:e} m ({atol_from})");
     }
     if let Some(dir) = &a.output.out {
         out_dir(dir)?;
