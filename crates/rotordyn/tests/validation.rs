@@ -252,9 +252,9 @@ fn section_elements_and_material() {
 fn material_values() {
     for (from, to, needle) in [
         ("E = 211e9", "E = 0.0", "E = 0"),
-        ("E = 211e9", "E = -211e9", "E = -211000000000"),
+        ("E = 211e9", "E = -211e9", "E = -2.11e11"),
         ("G = 81.2e9", "G = 0.0", "G = 0"),
-        ("G = 81.2e9", "G = -81.2e9", "G = -81200000000"),
+        ("G = 81.2e9", "G = -81.2e9", "G = -8.12e10"),
         ("rho = 7810.0", "rho = 0.0", "rho = 0"),
         ("rho = 7810.0", "rho = -7810.0", "rho = -7810"),
         // E/(2G) − 1 = 1.11: not a Poisson's ratio.
