@@ -41,13 +41,15 @@ pub struct TransientArgs {
     #[arg(long, default_value_t = 1e-6)]
     rtol: f64,
     /// Absolute tolerance on displacements, m (velocities get 1000 × this per second).
-    #[arg(long, default_value_t = 1e-9)]
-    atol: f64,
+    /// Default: 1e-9 m, or 1e-6 × the smallest clearance of the model's nonlinear elements
+    /// when that is smaller; the value used is reported with the results.
+    #[arg(long)]
+    atol: Option<f64>,
     /// Fixed integration step (seconds, e.g. 1e-5 or 10us): no error control.
     #[arg(long, conflicts_with = "steps")]
     dt: Option<String>,
-    /// Fixed number of integration steps over the run (step = duration / N).
-    #[arg(long)]
+    /// Fixed number of integration steps over the run (step = duration / N), 1 to 1e9.
+    #[arg(long, value_parser = crate::parse::count_in::<1, 1_000_000_000>)]
     steps: Option<usize>,
     /// HHT-α numerical dissipation α ∈ [−1/3, 0].
     #[arg(long, default_value_t = -0.05, allow_negative_numbers = true)]
@@ -74,12 +76,16 @@ pub struct TransientArgs {
     /// speed, none for a run-up).
     #[arg(long)]
     discard_revs: Option<f64>,
-    /// Output samples per revolution at the top speed.
-    #[arg(long, default_value_t = 64)]
+    /// Output samples per revolution at the top speed, 4 to 4096.
+    #[arg(long, default_value_t = 64, value_parser = crate::parse::count_in::<4, 4096>)]
     samples_per_rev: usize,
     /// Also write the time histories as a compact binary file (time_histories.bin).
     #[arg(long)]
     binary: bool,
+    /// Run even when the estimate of the work (output samples, fixed steps, length of the
+    /// run) is above the limits that normally refuse it.
+    #[arg(long)]
+    force: bool,
     #[command(flatten)]
     output: OutputArgs,
 }
@@ -102,6 +108,45 @@ fn parse_seconds(text: &str, arg: &str) -> Result<f64> {
     }
 }
 
+/// Most output samples of a run without `--force` (8 bytes × channels × samples in memory).
+const MAX_SAMPLES: f64 = 2e7;
+/// Most fixed integration steps of a run without `--force`.
+const MAX_FIXED_STEPS: f64 = 1e8;
+/// Longest run without `--force`, s.
+const MAX_DURATION_S: f64 = 3600.0;
+
+/// Refuses a run whose estimated work cannot finish in reasonable time (unless `--force`).
+fn check_work(a: &TransientArgs, speed: &SpeedProfile, duration: f64) -> Result<()> {
+    if a.force {
+        return Ok(());
+    }
+    let top = match *speed {
+        SpeedProfile::Constant(w) => w,
+        SpeedProfile::Linear { from, to, .. } => from.max(to),
+    };
+    let samples = duration * top / (2.0 * std::f64::consts::PI) * a.samples_per_rev as f64;
+    if duration > MAX_DURATION_S {
+        bail!(
+            "the run is {duration:.4e} s long, above {MAX_DURATION_S} s: shorten --duration/--revs or add --force"
+        );
+    }
+    if samples > MAX_SAMPLES {
+        bail!(
+            "the run would record {samples:.3e} output samples (duration × revolutions per second × --samples-per-rev {}), above {MAX_SAMPLES:e}: shorten the run, lower --samples-per-rev or add --force",
+            a.samples_per_rev
+        );
+    }
+    let fixed = match (&a.dt, a.steps) {
+        (Some(d), _) => duration / parse_seconds(d, "--dt")?,
+        (None, Some(n)) => n as f64,
+        _ => 0.0,
+    };
+    if fixed > MAX_FIXED_STEPS {
+        bail!("the run would take {fixed:.3e} fixed steps, above {MAX_FIXED_STEPS:e}: give a longer --dt, fewer --steps or add --force");
+    }
+    Ok(())
+}
+
 /// Speed profile and duration from the arguments.
 fn profile(a: &TransientArgs) -> Result<(SpeedProfile, f64)> {
     match (&a.speed, &a.run_up) {
@@ -122,15 +167,8 @@ fn profile(a: &TransientArgs) -> Result<(SpeedProfile, f64)> {
             let Some((f, t)) = r.split_once(':') else {
                 bail!("--run-up '{r}': expected FROM:TO, e.g. 1000:6000rpm");
             };
-            let range = units::parse_speed_range(&format!("{f}:{t}:2"));
-            let (from, to) = match range {
-                Ok(v) => (v[0], v[1]),
-                // A coast-down has TO below FROM: parse the ends on their own.
-                Err(_) => (
-                    units::parse_speed(f).context("--run-up FROM")?,
-                    units::parse_speed(t).context("--run-up TO")?,
-                ),
-            };
+            // A unit on one end alone applies to the other, run-up or coast-down.
+            let (from, to) = units::parse_speed_ends(f, t).context("--run-up")?;
             if a.revs.is_some() {
                 bail!("--revs needs a constant --speed; give --duration for a run-up");
             }
@@ -148,8 +186,42 @@ fn profile(a: &TransientArgs) -> Result<(SpeedProfile, f64)> {
     }
 }
 
-fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
-    for (name, v) in [("--rtol", a.rtol), ("--atol", a.atol)] {
+/// Default absolute tolerance when none is given, m.
+const DEFAULT_ATOL_M: f64 = 1e-9;
+
+/// The smallest positive `clearance` (any key containing it) in a serialized value.
+fn smallest_clearance(v: &serde_json::Value) -> Option<f64> {
+    match v {
+        serde_json::Value::Object(m) => m
+            .iter()
+            .filter_map(|(k, x)| match x.as_f64() {
+                Some(c) if k.contains("clearance") && c > 0.0 => Some(c),
+                _ => smallest_clearance(x),
+            })
+            .reduce(f64::min),
+        serde_json::Value::Array(a) => a.iter().filter_map(smallest_clearance).reduce(f64::min),
+        _ => None,
+    }
+}
+
+/// The absolute tolerance of the run and where it comes from: `--atol`, else 1e-9 m, or
+/// 1e-6 × the smallest clearance of a nonlinear element if smaller (film and contact forces
+/// change on the scale of the clearance; 1e-6 of it keeps eccentricity ratios to ~1e-6).
+fn absolute_tolerance(a: &TransientArgs, rotor: &Rotor) -> Result<(f64, String)> {
+    if let Some(v) = a.atol {
+        return Ok((v, "--atol".into()));
+    }
+    let specs = serde_json::to_value(&rotor.model().nonlinear)?;
+    Ok(match smallest_clearance(&specs) {
+        Some(c) if 1e-6 * c < DEFAULT_ATOL_M => {
+            (1e-6 * c, format!("1e-6 × the smallest clearance {c:e} m"))
+        }
+        _ => (DEFAULT_ATOL_M, "default".into()),
+    })
+}
+
+fn method(a: &TransientArgs, duration: f64, bladed: bool, atol: f64) -> Result<Method> {
+    for (name, v) in [("--rtol", a.rtol), ("--atol", atol)] {
         if !(v.is_finite() && v > 0.0) {
             bail!("{name} {v}: must be a finite number > 0");
         }
@@ -171,8 +243,8 @@ fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
     match name.as_str() {
         "dopri" | "dopri5" | "rk45" => Ok(Method::Dopri(DopriOptions {
             rtol: a.rtol,
-            atol: a.atol,
-            atol_v: 1e3 * a.atol,
+            atol,
+            atol_v: 1e3 * atol,
             fixed_step: fixed,
             ..Default::default()
         })),
@@ -183,8 +255,8 @@ fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
             Ok(Method::Hht(HhtOptions {
                 alpha: a.alpha,
                 rtol: a.rtol,
-                atol: a.atol,
-                atol_v: 1e3 * a.atol,
+                atol,
+                atol_v: 1e3 * atol,
                 fixed_step: fixed,
                 lagged_force: a.lagged_force,
                 ..Default::default()
@@ -192,8 +264,8 @@ fn method(a: &TransientArgs, duration: f64, bladed: bool) -> Result<Method> {
         }
         "sdirk" | "esdirk" => Ok(Method::Sdirk(SdirkOptions {
             rtol: a.rtol,
-            atol: a.atol,
-            atol_v: 1e3 * a.atol,
+            atol,
+            atol_v: 1e3 * atol,
             fixed_step: fixed,
             ..Default::default()
         })),
@@ -214,8 +286,14 @@ fn simulate(rotor: &Rotor, opts: &TransientOptions) -> Result<TransientRun> {
 /// Runs the subcommand.
 pub fn run(a: &TransientArgs) -> Result<()> {
     let (speed, duration) = profile(a)?;
+    check_work(a, &speed, duration)?;
+    if let Some(dir) = &a.output.out {
+        // Claimed before the run: an interrupted run's manifest lands here.
+        out_dir(dir)?;
+    }
     let rotor = crate::io::load(&a.model)?;
-    let method = method(a, duration, rotor.is_bladed())?;
+    let (atol, atol_from) = absolute_tolerance(a, &rotor)?;
+    let method = method(a, duration, rotor.is_bladed(), atol)?;
     let unbalances = a
         .unbalances
         .iter()
@@ -255,9 +333,15 @@ pub fn run(a: &TransientArgs) -> Result<()> {
         },
     )?;
     if a.output.json {
-        print_json(&post.summary)?;
+        let mut v = serde_json::to_value(&post.summary)?;
+        if let Some(o) = v.as_object_mut() {
+            o.insert("absolute_tolerance_m".into(), atol.into());
+            o.insert("absolute_tolerance_from".into(), atol_from.into());
+        }
+        print_json(&v)?;
     } else {
         out!("{}", transient_out::transient_table(&post.summary));
+        outln!("absolute tolerance {atol:e} m ({atol_from})");
     }
     if let Some(dir) = &a.output.out {
         out_dir(dir)?;

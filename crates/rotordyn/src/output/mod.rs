@@ -1,8 +1,10 @@
 //! Output of analysis results: tables for people, CSV, and SVG plots.
 
+pub mod atomic;
 pub mod bladed_out;
 pub mod bladed_plots;
 pub mod csv_out;
+pub mod finite;
 pub mod forced;
 pub mod plots;
 pub mod run_up_out;
