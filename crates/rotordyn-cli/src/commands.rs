@@ -103,6 +103,7 @@ pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result
     }
     let sys = rotor.fe_for("modal")?;
     let w = units::parse_speed(speed)?;
+    crate::io::warn_tables(sys, w, w);
     let r = analysis::modal(
         &sys,
         w,
@@ -144,6 +145,9 @@ pub fn campbell(
         orders: orders.to_vec(),
         refine: true,
     };
+    if let (Some(lo), Some(hi)) = (speeds.first(), speeds.last()) {
+        crate::io::warn_tables(sys, lo.min(*hi), lo.max(*hi));
+    }
     let bar = progress(speeds.len() as u64);
     let c = analysis::campbell::campbell_with_progress(&sys, &speeds, &opts, &|| bar.inc(1))?;
     bar.finish_and_clear();
@@ -160,7 +164,12 @@ pub fn campbell(
 }
 
 /// Undamped critical speed map.
-pub fn ucs(path: &Path, stiffness: &str, modes: usize, out: &OutputArgs) -> Result<()> {
+pub fn ucs(path: &Path, stiffness: &str, modes: usize, map: &str, out: &OutputArgs) -> Result<()> {
+    let map = match map {
+        "synchronous" => analysis::UcsMap::Synchronous,
+        "standstill" => analysis::UcsMap::Standstill,
+        other => bail!("--map '{other}': expected synchronous or standstill"),
+    };
     let rotor = load(path)?;
     let sys = crate::io::fe_system(&rotor, "ucs")?;
     let parts: Vec<&str> = stiffness.split(':').collect();
@@ -181,6 +190,7 @@ pub fn ucs(path: &Path, stiffness: &str, modes: usize, out: &OutputArgs) -> Resu
         &UcsOptions {
             stiffness: units::logspace(a, b, n),
             n_modes: modes,
+            map,
         },
     )?;
     if out.json {

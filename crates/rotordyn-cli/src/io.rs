@@ -21,6 +21,13 @@ pub fn fe_system<'a>(rotor: &'a Rotor, analysis: &str) -> Result<&'a RotorSystem
     Ok(sys)
 }
 
+/// Says on stderr which bearing tables do not cover the speeds `lo..=hi` (rad/s).
+pub fn warn_tables(sys: &RotorSystem, lo: f64, hi: f64) {
+    for w in sys.table_warnings(lo, hi) {
+        eprintln!("warning: {w}");
+    }
+}
+
 /// Creates an output directory (and its parents).
 pub fn out_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir)

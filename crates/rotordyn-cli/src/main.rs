@@ -125,6 +125,10 @@ enum Command {
         /// Number of critical speeds per stiffness.
         #[arg(long, default_value_t = 4)]
         modes: usize,
+        /// `synchronous`: forward critical speeds (Ω = ω); `standstill`: natural frequencies
+        /// at speed 0 (ROSS's default map). Both drop the seals.
+        #[arg(long, default_value = "synchronous")]
+        map: String,
         #[command(flatten)]
         output: OutputArgs,
     },
@@ -158,8 +162,9 @@ fn main() -> ExitCode {
             model,
             stiffness,
             modes,
+            map,
             output,
-        } => commands::ucs(&model, &stiffness, modes, &output),
+        } => commands::ucs(&model, &stiffness, modes, &map, &output),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -180,6 +180,7 @@ fn critical_speed_map_agrees_with_campbell_crossing() {
         &UcsOptions {
             stiffness: vec![1e6],
             n_modes: 2,
+            ..Default::default()
         },
     )
     .unwrap();

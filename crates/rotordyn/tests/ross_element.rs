@@ -31,6 +31,7 @@ fn element(d: &Value) -> ShaftElement {
         shear_coefficient: None,
         alpha: 0.0,
         beta: 0.0,
+        axial_force: 0.0,
         tag: "e".into(),
     }
 }

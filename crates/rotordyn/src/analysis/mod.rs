@@ -20,4 +20,4 @@ pub mod whirl;
 
 pub use campbell::{campbell, CampbellOptions, CampbellResult, CriticalSpeed};
 pub use modal::{modal, ModalOptions, ModalResult, Mode, ModeKind, Whirl};
-pub use ucs::{ucs, UcsOptions, UcsResult};
+pub use ucs::{ucs, UcsMap, UcsOptions, UcsResult};

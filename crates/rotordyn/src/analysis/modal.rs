@@ -244,10 +244,18 @@ pub fn modal_with(
     speed: f64,
     opts: &ModalOptions,
 ) -> Result<ModalResult> {
-    let (mdiag, kdiag) = sys.diagonals_at(speed);
+    let (mdiag, _) = sys.diagonals_at(speed);
     let n = sys.n();
     let eig = solver.solve(speed)?;
-    let scale = diagonal_frequency_scale(&mdiag, &kdiag);
+    // The rigid-mode threshold is relative to the rotor's own frequency scale (shaft, disks,
+    // drives), not to the bearings': ROSS's "rigid" 1e20 N/m supports would raise it above
+    // the lowest bending modes. Supported groups have no zero eigenvalue, and the groups
+    // that do (free spin, free axial motion) hold no bearing stiffness to spoil them.
+    let scale = {
+        let md: Vec<f64> = (0..n).map(|i| sys.m0[(i, i)]).collect();
+        let kd: Vec<f64> = (0..n).map(|i| sys.k0[(i, i)]).collect();
+        diagonal_frequency_scale(&md, &kd)
+    };
     let rigid_tol = 1e-6 * scale;
     let groups = sys.dofs.groups();
     let mut rigid = Vec::new();

@@ -140,6 +140,7 @@ pub fn with_cross_coupling(model: &Model, nodes: &[usize], q: f64) -> Model {
             k: [C(0.0), C(qn), C(-qn), C(0.0)],
             c: [C(0.0), C(0.0), C(0.0), C(0.0)],
             m: [C(0.0), C(0.0), C(0.0), C(0.0)],
+            axial: [C(0.0), C(0.0)],
             tag: "cross-coupling".into(),
         });
     }

@@ -233,7 +233,9 @@ fn fe_run(
 ) -> Result<TransientRun> {
     let times = output_times(&opts.speed, opts.duration, opts.samples_per_rev)?;
     let labels: Vec<String> = nl.iter().map(|e| e.label().to_string()).collect();
-    let warnings = free_twist_warnings(sys, &nl);
+    let mut warnings = free_twist_warnings(sys, &nl);
+    let (w0, w1) = (opts.speed.speed(0.0), opts.speed.speed(opts.duration));
+    warnings.extend(sys.table_warnings(w0.min(w1), w0.max(w1)));
     let fo = FeOptions {
         speed: opts.speed,
         unbalances: opts.unbalances.clone(),

@@ -1,4 +1,7 @@
-//! Undamped critical speed map: synchronous critical speeds against bearing stiffness.
+//! Undamped critical speed map against bearing stiffness: the synchronous critical speeds, or
+//! (ROSS's default map) the natural frequencies at standstill. Both maps replace every bearing
+//! by the isotropic stiffness and drop the seals (their speed-dependent, cross-coupled
+//! coefficients are not part of a rotor–bearing map, as in ROSS); pedestal supports are kept.
 //!
 //! For synchronous whirl q = Re(X e^{iΩt}) of the undamped system,
 //! (K − Ω²(M − iG)) X = 0: a Hermitian generalized eigenproblem K X = Ω² (M − iG) X, solved
@@ -18,6 +21,20 @@ pub struct UcsOptions {
     pub stiffness: Vec<f64>,
     /// Number of forward critical speeds per stiffness.
     pub n_modes: usize,
+    /// Which map.
+    pub map: UcsMap,
+}
+
+/// The kind of undamped critical speed map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum UcsMap {
+    /// Forward synchronous critical speeds, gyroscopic terms at Ω = ω.
+    #[default]
+    Synchronous,
+    /// Natural frequencies at speed 0 (no gyroscopic terms), each plane pair once: ROSS's
+    /// default `run_ucs` map.
+    Standstill,
 }
 
 impl Default for UcsOptions {
@@ -25,6 +42,7 @@ impl Default for UcsOptions {
         UcsOptions {
             stiffness: crate::units::logspace(1e6, 1e10, 41),
             n_modes: 4,
+            map: UcsMap::Synchronous,
         }
     }
 }
@@ -45,6 +63,8 @@ pub struct BearingCurve {
 /// Result of [`ucs`].
 #[derive(Debug, Clone, Serialize)]
 pub struct UcsResult {
+    /// Which map.
+    pub map: UcsMap,
     /// Bearing stiffness values, N/m.
     pub stiffness_n_m: Vec<f64>,
     /// Forward synchronous critical speeds: `critical_speeds_rad_s[mode][i]` at stiffness i.
@@ -55,7 +75,28 @@ pub struct UcsResult {
 
 /// Synchronous critical speeds (rad/s) and whirl of the undamped lateral system.
 pub fn synchronous_critical_speeds(sys: &RotorSystem) -> Result<Vec<(f64, Whirl)>> {
+    lateral_undamped(sys, true)
+}
+
+/// Natural frequencies (rad/s) of the undamped lateral system at standstill, each repeated
+/// pair (x and y planes) once.
+pub fn standstill_frequencies(sys: &RotorSystem) -> Result<Vec<f64>> {
+    let all = lateral_undamped(sys, false)?;
+    let mut out: Vec<f64> = Vec::new();
+    for (w, _) in all {
+        // Round-off splits a repeated pair by ~1e-12 relative; distinct modes differ far more.
+        if out.last().is_some_and(|p| (w - p).abs() <= 1e-8 * w) {
+            continue;
+        }
+        out.push(w);
+    }
+    Ok(out)
+}
+
+/// Undamped lateral frequencies (Ω = ω when `gyroscopic`, else standstill) and whirl.
+fn lateral_undamped(sys: &RotorSystem, gyroscopic: bool) -> Result<Vec<(f64, Whirl)>> {
     let mats = sys.matrices_at(0.0);
+    let gs = if gyroscopic { 1.0 } else { 0.0 };
     let lat: Vec<usize> = sys.dofs.group_indices(DofGroup::Lateral);
     let n = lat.len();
     let mut k = Mat::<f64>::zeros(n, n);
@@ -63,7 +104,7 @@ pub fn synchronous_critical_speeds(sys: &RotorSystem) -> Result<Vec<(f64, Whirl)
     for (a, &i) in lat.iter().enumerate() {
         for (b, &j) in lat.iter().enumerate() {
             k[(a, b)] = 0.5 * (mats.k[(i, j)] + mats.k[(j, i)]);
-            h[(a, b)] = c64::new(mats.m[(i, j)], -mats.g[(i, j)]);
+            h[(a, b)] = c64::new(mats.m[(i, j)], -gs * mats.g[(i, j)]);
         }
     }
     let llt = k.llt(Side::Lower).map_err(|_| {
@@ -117,20 +158,24 @@ pub fn ucs(sys: &RotorSystem, opts: &UcsOptions) -> Result<UcsResult> {
             "ucs: stiffness values must be positive".into(),
         ));
     }
-    let per_k: Vec<Vec<f64>> = opts
-        .stiffness
-        .par_iter()
-        .map(|&k| {
-            let s = sys.with_bearing_stiffness(k);
-            synchronous_critical_speeds(&s).map(|v| {
-                v.into_iter()
-                    .filter(|(_, w)| *w != Whirl::Backward)
-                    .map(|(w, _)| w)
-                    .take(opts.n_modes)
-                    .collect()
+    let per_k: Vec<Vec<f64>> =
+        opts.stiffness
+            .par_iter()
+            .map(|&k| {
+                let s = sys.with_bearing_stiffness(k);
+                match opts.map {
+                    UcsMap::Synchronous => synchronous_critical_speeds(&s).map(|v| {
+                        v.into_iter()
+                            .filter(|(_, w)| *w != Whirl::Backward)
+                            .map(|(w, _)| w)
+                            .take(opts.n_modes)
+                            .collect()
+                    }),
+                    UcsMap::Standstill => standstill_frequencies(&s)
+                        .map(|v| v.into_iter().take(opts.n_modes).collect()),
+                }
             })
-        })
-        .collect::<Result<_>>()?;
+            .collect::<Result<_>>()?;
     let n_modes = per_k.iter().map(Vec::len).min().unwrap_or(0);
     let critical_speeds_rad_s = (0..n_modes)
         .map(|m| per_k.iter().map(|v| v[m]).collect())
@@ -151,6 +196,7 @@ pub fn ucs(sys: &RotorSystem, opts: &UcsOptions) -> Result<UcsResult> {
         })
         .collect();
     Ok(UcsResult {
+        map: opts.map,
         stiffness_n_m: opts.stiffness.clone(),
         critical_speeds_rad_s,
         bearings,

@@ -38,9 +38,10 @@ pub struct RotorSystem {
     pub dofs: DofMap,
     /// Speed-independent mass (shaft, disks, point masses).
     pub m0: Mat<f64>,
-    /// Speed-independent stiffness (shaft, drives).
+    /// Speed-independent stiffness (shaft, drives, axial bearing stiffness).
     pub k0: Mat<f64>,
-    /// Speed-independent damping (proportional damping of shaft elements, drives).
+    /// Speed-independent damping (proportional damping of shaft elements, drives, axial
+    /// bearing damping).
     pub c0: Mat<f64>,
     /// Gyroscopic matrix.
     pub g: Mat<f64>,
@@ -113,6 +114,26 @@ impl RotorSystem {
                     let Some(j) = idx[b] else { continue };
                     k0[(i, j)] += kd[a][b];
                     c0[(i, j)] += cd[a][b];
+                }
+            }
+        }
+        // Axial bearing coefficients (speed-independent, see validation) on z: to the link's
+        // z when it has one (a shaft node), else to ground (support nodes carry x, y only).
+        for b in &model.bearings {
+            let Some(i) = dofs.get(b.node, Dof::Z) else {
+                continue;
+            };
+            let j = b.link.and_then(|l| dofs.get(l, Dof::Z));
+            for (c, target) in b.axial.iter().zip([&mut k0, &mut c0]) {
+                let v = c.constant().unwrap_or(0.0);
+                if v == 0.0 {
+                    continue;
+                }
+                target[(i, i)] += v;
+                if let Some(j) = j {
+                    target[(j, j)] += v;
+                    target[(i, j)] -= v;
+                    target[(j, i)] -= v;
                 }
             }
         }
@@ -239,10 +260,12 @@ impl RotorSystem {
         }
     }
 
-    /// The same system with every bearing (not seals or supports) replaced by an isotropic
-    /// spring `k` without damping or cross-coupling, for the undamped critical speed map.
+    /// The same system with every bearing replaced by an isotropic spring `k` without damping
+    /// or cross-coupling, seals dropped and supports kept, for the undamped critical speed map.
     pub fn with_bearing_stiffness(&self, k: f64) -> RotorSystem {
         let mut s = self.clone();
+        s.bearings
+            .retain(|st| st.bearing.kind != crate::model::BearingKind::Seal);
         for st in &mut s.bearings {
             if st.bearing.kind == crate::model::BearingKind::Bearing {
                 let mut b = Bearing::isotropic(st.bearing.node, k, 0.0, &st.bearing.tag);
@@ -255,6 +278,14 @@ impl RotorSystem {
 }
 
 impl RotorSystem {
+    /// Warnings for the bearings and seals whose coefficient tables do not cover the rotor
+    /// speeds `lo..=hi` (rad/s): outside a table its end values are held.
+    pub fn table_warnings(&self, lo: f64, hi: f64) -> Vec<String> {
+        self.bearing_models()
+            .filter_map(|b| b.out_of_table(lo).or_else(|| b.out_of_table(hi)))
+            .collect()
+    }
+
     /// The bearing models, in model order.
     pub fn bearing_models(&self) -> impl Iterator<Item = &Bearing> {
         self.bearings.iter().map(|s| &s.bearing)

@@ -12,13 +12,19 @@ pub struct BearingCoefficients {
     pub c: [f64; 4],
     /// Added mass, kg.
     pub m: [f64; 4],
+    /// Axial stiffness kzz (N/m) and damping czz (N·s/m) on the z DOF.
+    pub axial: [f64; 2],
 }
 
 impl BearingCoefficients {
     /// Evaluates a bearing's tables at `speed` (rad/s).
     pub fn of(b: &Bearing, speed: f64) -> Self {
         let (k, c, m) = b.coefficients_at(speed);
-        BearingCoefficients { k, c, m }
+        let axial = [
+            b.axial[0].at(&b.speeds, speed),
+            b.axial[1].at(&b.speeds, speed),
+        ];
+        BearingCoefficients { k, c, m, axial }
     }
 }
 
@@ -52,14 +58,29 @@ mod tests {
     use super::*;
 
     #[test]
-    fn tables_interpolate_and_extrapolate_linearly() {
+    fn tables_interpolate_linearly_and_clamp_outside() {
         let mut b = Bearing::isotropic(0, 1.0, 0.0, "b");
         b.speeds = vec![100.0, 200.0];
         b.k[0] = Coefficient::Table(vec![1e6, 2e6]);
         assert_eq!(BearingCoefficients::of(&b, 150.0).k[0], 1.5e6);
-        assert_eq!(BearingCoefficients::of(&b, 300.0).k[0], 3e6);
-        assert_eq!(BearingCoefficients::of(&b, 0.0).k[0], 0.0);
+        assert_eq!(BearingCoefficients::of(&b, 300.0).k[0], 2e6);
+        assert_eq!(BearingCoefficients::of(&b, 0.0).k[0], 1e6);
         assert_eq!(BearingCoefficients::of(&b, 300.0).k[3], 1.0);
+        assert!(b.out_of_table(150.0).is_none());
+        assert!(b.out_of_table(300.0).unwrap().contains("200"));
+    }
+
+    #[test]
+    fn table_from_314_never_changes_sign_at_200() {
+        // The issue's case: a falling table from 314 rad/s, linearly extrapolated to 200
+        // rad/s, went negative; clamped it keeps the first value.
+        let mut b = Bearing::isotropic(0, 1.0, 0.0, "b");
+        b.speeds = vec![314.0, 400.0, 500.0];
+        b.k[0] = Coefficient::Table(vec![2.0e6, 1.0e6, 0.5e6]);
+        let k = BearingCoefficients::of(&b, 200.0).k[0];
+        assert_eq!(k, 2.0e6);
+        let w = b.out_of_table(200.0).expect("a warning below the table");
+        assert!(w.contains("314") && w.contains("200"), "{w}");
     }
 
     #[test]
@@ -102,11 +123,24 @@ pub enum Coefficient {
 }
 
 impl Coefficient {
-    /// Value at `speed`, interpolated (and extrapolated) linearly in the table.
+    /// Value at `speed`, interpolated linearly in the table and held at the end values outside
+    /// it (never extrapolated: a falling table would change sign).
     pub fn at(&self, speeds: &[f64], speed: f64) -> f64 {
         match self {
             Coefficient::Constant(v) => *v,
             Coefficient::Table(values) => interp_linear(speeds, values, speed),
+        }
+    }
+
+    /// The value when it is the same at every speed (a constant or a flat table).
+    pub fn constant(&self) -> Option<f64> {
+        match self {
+            Coefficient::Constant(v) => Some(*v),
+            Coefficient::Table(v) => match v.first() {
+                None => Some(0.0),
+                Some(&f) if v.iter().all(|x| *x == f) => Some(f),
+                Some(_) => None,
+            },
         }
     }
 
@@ -119,11 +153,13 @@ impl Coefficient {
     }
 }
 
-/// Piecewise-linear interpolation with linear extrapolation beyond the ends.
+/// Piecewise-linear interpolation, held at the end values beyond the ends.
 pub fn interp_linear(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     match xs.len() {
         0 => 0.0,
         1 => ys[0],
+        _ if x <= xs[0] => ys[0],
+        n if x >= xs[n - 1] => ys[n - 1],
         n => {
             let i = match xs.iter().position(|&xi| xi > x) {
                 Some(0) => 0,
@@ -157,6 +193,9 @@ pub struct Bearing {
     pub c: [Coefficient; 4],
     /// Added mass `[mxx, mxy, myx, myy]`, kg.
     pub m: [Coefficient; 4],
+    /// Axial stiffness kzz (N/m) and damping czz (N·s/m) on the node's z DOF (to the link's
+    /// z when it has one, else to ground).
+    pub axial: [Coefficient; 2],
     /// Label shown in messages.
     pub tag: String,
 }
@@ -173,8 +212,30 @@ impl Bearing {
             k: [C(k), C(0.0), C(0.0), C(k)],
             c: [C(c), C(0.0), C(0.0), C(c)],
             m: [C(0.0), C(0.0), C(0.0), C(0.0)],
+            axial: [C(0.0), C(0.0)],
             tag: tag.to_string(),
         }
+    }
+
+    /// A warning when `speed` (rad/s) lies outside this element's coefficient table, where
+    /// the end values are held; `None` inside the table or without one.
+    pub fn out_of_table(&self, speed: f64) -> Option<String> {
+        let (lo, hi) = (*self.speeds.first()?, *self.speeds.last()?);
+        if self.speeds.len() < 2 || (lo..=hi).contains(&speed) {
+            return None;
+        }
+        let end = if speed < lo { lo } else { hi };
+        Some(format!(
+            "{} '{}' at node {}: speed {speed:.6} rad/s is outside its coefficient table \
+             ({lo:.6} to {hi:.6} rad/s); the coefficients at {end:.6} rad/s are used",
+            match self.kind {
+                BearingKind::Bearing => "bearing",
+                BearingKind::Seal => "seal",
+                BearingKind::Support => "support",
+            },
+            self.tag,
+            self.node
+        ))
     }
 
     /// Stiffness, damping and mass 2×2 matrices (row-major) at `speed`.

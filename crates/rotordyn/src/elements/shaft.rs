@@ -197,7 +197,36 @@ pub fn shaft_matrices(e: &ShaftElement) -> ShaftMatrices {
             }
         }
     }
+    if e.axial_force != 0.0 {
+        let kg = geometric_stiffness(e);
+        for a in 0..12 {
+            for b in 0..12 {
+                k[a][b] += kg[a][b];
+            }
+        }
+    }
     ShaftMatrices { m, k, g }
+}
+
+/// Geometric (stress-stiffening) matrix of an element under axial force P (tension
+/// positive), from the second-order strain energy V = ½P∫(u'² + v'²) dz with the element's
+/// Timoshenko interpolation of the deflections u, v.
+pub fn geometric_stiffness(e: &ShaftElement) -> Mat12 {
+    let l = e.length;
+    let phi = shear_parameter(e);
+    // kp = ∫ N_w'ᵀ N_w' dz.
+    let mut kp = [[0.0; 4]; 4];
+    for (xi, w) in gauss6() {
+        let (_, dnw, _, _) = shape_functions(xi, l, phi);
+        for r in 0..4 {
+            for c in 0..4 {
+                kp[r][c] += w * l * (dnw[r] / l) * (dnw[c] / l);
+            }
+        }
+    }
+    let mut k = zero12();
+    add_both_planes(&mut k, &kp.map(|r| r.map(|v| e.axial_force * v)));
+    k
 }
 
 #[cfg(test)]

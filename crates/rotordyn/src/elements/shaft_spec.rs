@@ -51,6 +51,9 @@ pub struct ShaftElement {
     pub alpha: f64,
     /// Stiffness-proportional damping factor β, s.
     pub beta: f64,
+    /// Axial force P, N (tension positive): adds the geometric stiffness P∫N_w'ᵀN_w' dz
+    /// (see docs/theory/shaft-element.md).
+    pub axial_force: f64,
     /// Label shown in messages.
     pub tag: String,
 }

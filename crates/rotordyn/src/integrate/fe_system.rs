@@ -12,12 +12,12 @@
 //! factorisation (`lowrank`). Derivations: docs/theory/time-integration.md.
 
 use super::SpeedProfile;
-use crate::model::loads::Unbalance;
 use crate::assembly::{Dof, DofMap, RotorSystem};
 use crate::elements::bearing::{stamp, BearingCoefficients};
 use crate::elements::nonlinear::{NlInput, NlOutput, NonlinearElement};
 use crate::error::{Error, Result};
 use crate::linalg::band::{bandwidths, BandMatrix};
+use crate::model::loads::Unbalance;
 use crate::model::Bearing;
 
 mod blocks;

@@ -34,6 +34,7 @@ pub fn uniform_shaft(
             shear_coefficient: None,
             alpha: 0.0,
             beta: 0.0,
+            axial_force: 0.0,
             tag: format!("shaft {i}"),
         })
         .collect()

@@ -4,8 +4,8 @@
 //! example ([`examples`]) or directly in Rust, and checked by [`Model::validate`].
 
 pub mod blades;
-pub mod dof;
 mod checks;
+pub mod dof;
 pub mod drive;
 pub mod examples;
 pub mod loads;

@@ -91,6 +91,8 @@ struct SectionIn {
     shear_coefficient: Option<f64>,
     alpha: Option<f64>,
     beta: Option<f64>,
+    #[serde(default)]
+    axial_force: f64,
     tag: Option<String>,
 }
 
@@ -160,6 +162,8 @@ struct BearingIn {
     mxy: Option<CoefIn>,
     myx: Option<CoefIn>,
     myy: Option<CoefIn>,
+    kzz: Option<CoefIn>,
+    czz: Option<CoefIn>,
     tag: Option<String>,
 }
 
@@ -326,6 +330,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
                 shear_coefficient: s.shear_coefficient,
                 alpha: s.alpha.or(damping.alpha).unwrap_or(0.0),
                 beta: s.beta.or(damping.beta).unwrap_or(0.0),
+                axial_force: s.axial_force,
                 tag: match &s.tag {
                     Some(t) => format!("{t}.{j}"),
                     None => format!("section {i}.{j}"),
@@ -544,6 +549,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
                     coef(b.myx, None),
                     coef(b.myy, None),
                 ],
+                axial: [coef(b.kzz, None), coef(b.czz, None)],
                 tag: b.tag.unwrap_or_else(|| format!("{word} {i}")),
             });
         }

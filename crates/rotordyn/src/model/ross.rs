@@ -2,7 +2,10 @@
 //! `DiskElement_*`, `BearingElement_*`, `SealElement_*`, `PointMass_*`).
 //!
 //! ROSS interpolates coefficient tables of four or more points with a smoothing spline; this
-//! reader keeps the tables and rotordyn interpolates them linearly (see docs/model-format.md).
+//! reader keeps the tables and rotordyn interpolates them linearly, holding the end values
+//! outside the table (see docs/model-format.md). Bearing tables are read with ROSS 2.x keys
+//! (`frequency` = rotor speed) and ROSS 3.x keys (`speed` = rotor speed, `frequency` = whirl
+//! frequency).
 
 use toml::{Table, Value};
 
@@ -159,6 +162,7 @@ const BEARING_KEYS: &[&str] = &[
     "color",
     "scale_factor",
     "frequency",
+    "speed",
     "kxx",
     "kxy",
     "kyx",
@@ -186,16 +190,14 @@ fn shaft(c: &Ctx) -> Result<ShaftElement> {
         g: m.num("G_s")?,
         rho: m.num("rho")?,
     };
-    for key in ["axial_force", "torque"] {
-        let v = c.num_or(key, 0.0)?;
-        if v != 0.0 {
-            return Err(Error::invalid(
-                &c.loc,
-                key,
-                v,
-                "axial force and torque stiffening are not supported; only 0",
-            ));
-        }
+    let torque = c.num_or("torque", 0.0)?;
+    if torque != 0.0 {
+        return Err(Error::invalid(
+            &c.loc,
+            "torque",
+            torque,
+            "torque stiffening is not supported (axial_force is); only 0",
+        ));
     }
     let shear_coefficient = match c.text("shear_method_calc").as_deref() {
         None | Some("cowper") => None,
@@ -230,13 +232,34 @@ fn shaft(c: &Ctx) -> Result<ShaftElement> {
         shear_coefficient,
         alpha: c.num_or("alpha", 0.0)?,
         beta: c.num_or("beta", 0.0)?,
+        axial_force: c.num_or("axial_force", 0.0)?,
         tag: c.text("tag").unwrap_or_default(),
     })
 }
 
+/// The rotor speeds of a bearing's tables: ROSS 2.x writes them as `frequency`; ROSS 3.x
+/// writes the rotor speed as `speed` and the whirl frequency as `frequency`. Coefficients
+/// that vary with the whirl frequency apart from the rotor speed are refused.
+fn table_speeds(c: &Ctx) -> Result<Vec<f64>> {
+    let frequency = c.array("frequency")?;
+    let Some(speed) = c.array("speed")? else {
+        return Ok(frequency.unwrap_or_default());
+    };
+    match frequency {
+        Some(f) if f.len() > 1 && f != speed => Err(Error::invalid(
+            &c.loc,
+            "frequency",
+            format!("{f:?}"),
+            "whirl-frequency tables apart from the rotor speed table `speed` are not \
+             supported; give the coefficients per rotor speed (synchronous whirl)",
+        )),
+        _ => Ok(speed),
+    }
+}
+
 fn bearing(c: &Ctx, kind: BearingKind) -> Result<Bearing> {
     c.check_keys(BEARING_KEYS)?;
-    let speeds = c.array("frequency")?.unwrap_or_default();
+    let speeds = table_speeds(c)?;
     let coef = |key: &str| -> Result<Coefficient> {
         match c.array(key)? {
             None => Ok(Coefficient::Constant(0.0)),
@@ -260,9 +283,11 @@ fn bearing(c: &Ctx, kind: BearingKind) -> Result<Bearing> {
     let k = [coef("kxx")?, coef("kxy")?, coef("kyx")?, coef("kyy")?];
     let cc = [coef("cxx")?, coef("cxy")?, coef("cyx")?, coef("cyy")?];
     let m = [coef("mxx")?, coef("mxy")?, coef("myx")?, coef("myy")?];
+    let axial = [coef("kzz")?, coef("czz")?];
     // Keep the speed table only when some coefficient varies with it.
     let speeds = if [
-        "kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy", "mxx", "mxy", "myx", "myy",
+        "kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy", "mxx", "mxy", "myx", "myy", "kzz",
+        "czz",
     ]
     .iter()
     .any(|k| matches!(c.table.get(*k), Some(Value::Array(a)) if a.len() > 1))
@@ -278,6 +303,7 @@ fn bearing(c: &Ctx, kind: BearingKind) -> Result<Bearing> {
         k,
         c: cc,
         m,
+        axial,
         speeds,
         tag: c.text("tag").unwrap_or_default(),
     })

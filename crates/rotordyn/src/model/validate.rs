@@ -89,6 +89,17 @@ fn check_bearing(origin: &str, i: usize, b: &Bearing, model: &Model) -> Result<(
             }
         }
     }
+    for (c, name) in b.axial.iter().zip(["kzz", "czz"]) {
+        let Some(v) = c.constant() else {
+            return Err(Error::invalid(
+                &loc,
+                name,
+                "a table that varies with speed",
+                "axial coefficients must be the same at every speed (one value)",
+            ));
+        };
+        finite(&loc, name, v)?;
+    }
     Ok(())
 }
 

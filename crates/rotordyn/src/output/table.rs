@@ -204,7 +204,11 @@ pub fn ucs_table(u: &UcsResult) -> String {
         .collect();
     let h: Vec<&str> = header.iter().map(String::as_str).collect();
     format!(
-        "Undamped critical speed map (forward synchronous)\n\n{}",
+        "Undamped critical speed map ({})\n\n{}",
+        match u.map {
+            crate::analysis::UcsMap::Synchronous => "forward synchronous",
+            crate::analysis::UcsMap::Standstill => "natural frequencies at standstill",
+        },
         render(&h, &rows)
     )
 }
