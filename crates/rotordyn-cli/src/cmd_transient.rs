@@ -80,6 +80,14 @@ pub struct TransientArgs {
     /// Also write the time histories as a compact binary file (time_histories.bin).
     #[arg(long)]
     binary: bool,
+    /// Add a drive (motor coupling) NODE:K[:C]: torsional stiffness K in N·m/rad (> 0) and
+    /// damping C in N·m·s/rad (≥ 0) from the node's rz to Ωt, for models (ROSS files) that
+    /// cannot name one (repeatable).
+    #[arg(long = "drive", value_name = "NODE:K:C")]
+    drives: Vec<String>,
+    /// Switch the torsion DOFs off: the rotor spins at the prescribed speed without twist.
+    #[arg(long, conflicts_with = "drives")]
+    no_torsion: bool,
     #[command(flatten)]
     output: OutputArgs,
 }
@@ -211,10 +219,54 @@ fn simulate(rotor: &Rotor, opts: &TransientOptions) -> Result<TransientRun> {
     Ok(run)
 }
 
+/// Parses `--drive NODE:K[:C]`.
+fn parse_drive(text: &str, i: usize) -> Result<rotordyn::model::Drive> {
+    let parts: Vec<&str> = text.split(':').collect();
+    let bad = || {
+        anyhow::anyhow!(
+            "--drive '{text}': expected NODE:K[:C] with a node number, K > 0 N·m/rad and \
+             C ≥ 0 N·m·s/rad, e.g. 0:1e5:200"
+        )
+    };
+    if !(2..=3).contains(&parts.len()) {
+        return Err(bad());
+    }
+    let node: usize = parts[0].trim().parse().map_err(|_| bad())?;
+    let num = |s: &str| s.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+    let stiffness = num(parts[1]).filter(|k| *k > 0.0).ok_or_else(bad)?;
+    let damping = match parts.get(2) {
+        Some(c) => num(c).filter(|c| *c >= 0.0).ok_or_else(bad)?,
+        None => 0.0,
+    };
+    Ok(rotordyn::model::Drive {
+        node,
+        stiffness,
+        damping,
+        tag: format!("--drive {i}"),
+    })
+}
+
+/// The rotor of the model file, with the command line's drives or torsion switched off.
+fn load_rotor(a: &TransientArgs) -> Result<Rotor> {
+    if a.drives.is_empty() && !a.no_torsion {
+        return crate::io::load(&a.model);
+    }
+    let mut model = rotordyn::model::Model::from_file(&a.model)?;
+    for (i, d) in a.drives.iter().enumerate() {
+        model.drives.push(parse_drive(d, i)?);
+    }
+    if a.no_torsion {
+        model.dofs.torsion = false;
+    }
+    let origin = a.model.display().to_string();
+    model.validate(&origin)?;
+    Ok(Rotor::assemble(&model)?)
+}
+
 /// Runs the subcommand.
 pub fn run(a: &TransientArgs) -> Result<()> {
     let (speed, duration) = profile(a)?;
-    let rotor = crate::io::load(&a.model)?;
+    let rotor = load_rotor(a)?;
     let method = method(a, duration, rotor.is_bladed())?;
     let unbalances = a
         .unbalances

@@ -371,6 +371,7 @@ mod tests {
     #[test]
     fn synthetic_ucs_and_torsion_shape() {
         let u = UcsResult {
+            map: crate::analysis::UcsMap::Synchronous,
             stiffness_n_m: vec![1e6, 1e7, 1e8],
             critical_speeds_rad_s: vec![vec![50.0, 120.0, 150.0], vec![200.0, 400.0, 900.0]],
             bearings: vec![BearingCurve {

@@ -74,7 +74,8 @@ fn check(torsion: bool, restrained: bool, speed: &SpeedProfile) -> Result<()> {
                 "a varying speed applies the inertial torque −J Ω̇ to the torsion DOFs, and \
                  this rotor is free in torsion (its twist would drift, φ̈ = −Ω̇); add a \
                  [[drive]] (the motor coupling) on a shaft node, or switch torsion off \
-                 ([dofs] torsion = false)",
+                 ([dofs] torsion = false); from the command line (e.g. for a ROSS file): \
+                 --drive NODE:K:C or --no-torsion",
             ))
         }
         _ => Ok(()),
