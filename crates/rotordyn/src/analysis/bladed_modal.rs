@@ -15,8 +15,6 @@ pub use types::{
     BladedMethod, BladedModalOptions, BladedModalResult, BladedMode, Coupling, Frame, MethodChoice,
 };
 
-use faer::c64;
-
 use super::coleman;
 use super::floquet;
 use crate::assembly::bladed::BladedSystem;
@@ -52,20 +50,7 @@ pub fn bladed_modal(
         floquet::floquet_modal(sys, speed, opts.n_modes, &opts.floquet)?
     };
     let xy = classify::xy_pairs(sys);
-    super::modal::resolve_repeated_pairs(
-        &mut r.modes,
-        speed,
-        &xy,
-        |m| &mut m.shape,
-        |m| {
-            (
-                c64::new(m.eigenvalue_re, m.eigenvalue_im),
-                m.rigid_body,
-                m.kind,
-            )
-        },
-        |m, w| m.whirl = w,
-    );
+    super::modal::resolve_repeated_pairs(&mut r.modes, speed, &xy);
     classify::reweight(sys, speed, &mut r.modes);
     Ok(r)
 }

@@ -286,63 +286,82 @@ pub fn modal_with(
     let xy: Vec<(usize, usize)> = (0..sys.dofs.n_nodes())
         .filter_map(|n| Some((sys.dofs.get(n, Dof::X)?, sys.dofs.get(n, Dof::Y)?)))
         .collect();
-    resolve_repeated_pairs(
-        &mut modes,
-        speed,
-        &xy,
-        |m| &mut m.shape,
-        |m| {
-            (
-                c64::new(m.eigenvalue_re, m.eigenvalue_im),
-                m.rigid_body,
-                m.kind,
-            )
-        },
-        |m, w| m.whirl = w,
-    );
+    resolve_repeated_pairs(&mut modes, speed, &xy);
     Ok(ModalResult {
         speed_rad_s: speed,
         modes,
     })
 }
 
+/// What [`resolve_repeated_pairs`] reads and sets of a mode (finite-element and bladed modes).
+pub(crate) trait PairedMode {
+    /// Eigenvalue λ.
+    fn lambda(&self) -> c64;
+    /// A rigid-body mode.
+    fn rigid(&self) -> bool;
+    /// Dominant motion.
+    fn kind(&self) -> ModeKind;
+    /// The shape, to recombine.
+    fn shape_mut(&mut self) -> &mut Vec<c64>;
+    /// Sets the whirl label.
+    fn set_whirl(&mut self, w: Whirl);
+}
+
+impl PairedMode for Mode {
+    fn lambda(&self) -> c64 {
+        c64::new(self.eigenvalue_re, self.eigenvalue_im)
+    }
+    fn rigid(&self) -> bool {
+        self.rigid_body
+    }
+    fn kind(&self) -> ModeKind {
+        self.kind
+    }
+    fn shape_mut(&mut self) -> &mut Vec<c64> {
+        &mut self.shape
+    }
+    fn set_whirl(&mut self, w: Whirl) {
+        self.whirl = w;
+    }
+}
+
 /// Relabels the exactly repeated pairs among consecutive `modes`: at standstill both carry
 /// no whirl; at speed their shapes become the forward and the backward circular mode
-/// (see [`super::whirl`]). Accessors give a mode's shape, its (λ, rigid, kind) and set its
-/// whirl, so finite-element and bladed modes share it.
-pub(crate) fn resolve_repeated_pairs<T>(
+/// (see [`super::whirl`]).
+pub(crate) fn resolve_repeated_pairs<T: PairedMode>(
     modes: &mut [T],
     speed: f64,
     xy: &[(usize, usize)],
-    shape: impl Fn(&mut T) -> &mut Vec<c64>,
-    info: impl Fn(&T) -> (c64, bool, ModeKind),
-    set_whirl: impl Fn(&mut T, Whirl),
 ) {
     let mut i = 0;
     while i + 1 < modes.len() {
-        let (la, ra, ka) = info(&modes[i]);
-        let (lb, rb, kb) = info(&modes[i + 1]);
+        let (la, ra, ka) = (modes[i].lambda(), modes[i].rigid(), modes[i].kind());
+        let (lb, rb, kb) = (
+            modes[i + 1].lambda(),
+            modes[i + 1].rigid(),
+            modes[i + 1].kind(),
+        );
         let lateral = |k: ModeKind| !matches!(k, ModeKind::Torsional | ModeKind::Axial);
         if ra || rb || !lateral(ka) || !lateral(kb) || !super::whirl::is_repeated(la, lb) {
             i += 1;
             continue;
         }
         if speed == 0.0 {
-            set_whirl(&mut modes[i], Whirl::None);
-            set_whirl(&mut modes[i + 1], Whirl::None);
+            modes[i].set_whirl(Whirl::None);
+            modes[i + 1].set_whirl(Whirl::None);
         } else {
             let (head, tail) = modes.split_at_mut(i + 1);
             let (a, b) = (&mut head[i], &mut tail[0]);
-            let (sa, sb) = (shape(a).clone(), shape(b).clone());
+            let (sa, sb) = (a.shape_mut().clone(), b.shape_mut().clone());
             if let Some((f, bw)) = super::whirl::circular_combinations(&sa, &sb, xy) {
                 let mut fwd = super::whirl::combine(&sa, &sb, f);
                 let mut bwd = super::whirl::combine(&sa, &sb, bw);
                 normalize_shape(&mut fwd);
                 normalize_shape(&mut bwd);
-                *shape(a) = fwd;
-                *shape(b) = bwd;
-                set_whirl(a, Whirl::Forward);
-                set_whirl(b, Whirl::Backward);
+                *a.shape_mut() = fwd;
+                *b.shape_mut() = bwd;
+                a.set_whirl(Whirl::Forward);
+                b.set_whirl(Whirl::Backward);
             }
         }
         i += 2;

@@ -4,7 +4,7 @@ use faer::c64;
 use serde::Serialize;
 
 use crate::analysis::floquet::FloquetOptions;
-use crate::analysis::modal::{ModeKind, Whirl};
+use crate::analysis::modal::{ModeKind, PairedMode, Whirl};
 
 /// How the modes were computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -149,4 +149,22 @@ pub struct BladedModalOptions {
     pub method: MethodChoice,
     /// Floquet integration settings.
     pub floquet: FloquetOptions,
+}
+
+impl PairedMode for BladedMode {
+    fn lambda(&self) -> c64 {
+        c64::new(self.eigenvalue_re, self.eigenvalue_im)
+    }
+    fn rigid(&self) -> bool {
+        self.rigid_body
+    }
+    fn kind(&self) -> ModeKind {
+        self.kind
+    }
+    fn shape_mut(&mut self) -> &mut Vec<c64> {
+        &mut self.shape
+    }
+    fn set_whirl(&mut self, w: Whirl) {
+        self.whirl = w;
+    }
 }
