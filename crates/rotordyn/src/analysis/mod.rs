@@ -8,6 +8,7 @@ pub mod bladed_modal;
 pub mod campbell;
 pub mod coleman;
 pub mod floquet;
+pub mod hb;
 pub mod modal;
 pub mod signal;
 pub mod solver;

@@ -8,6 +8,7 @@ pub mod bearing;
 pub mod blade;
 pub mod blade_rub;
 pub mod contact;
+pub mod cubic_spring;
 pub mod disk;
 pub mod drive;
 pub mod nonlinear;
