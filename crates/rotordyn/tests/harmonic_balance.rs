@@ -265,7 +265,7 @@ k = 2e6
 mod fe {
     use super::*;
     use rotordyn::analysis::hb::{FeExcitation, FeHb};
-    use rotordyn::analysis::transient::{run_fe, Method, TransientOptions};
+    use rotordyn::analysis::transient::{run_with, Method, TransientOptions};
     use rotordyn::analysis::unbalance::Unbalance;
     use rotordyn::assembly::nonlinear_build::build_nonlinear;
     use rotordyn::assembly::RotorSystem;
@@ -324,8 +324,12 @@ mod fe {
             let p = hb::solve(&hbs, speed, &o, None).unwrap();
             assert!(p.residual < 1e-10, "{}", p.residual);
             let revs = 400.0;
-            let run = run_fe(
-                &sys,
+            let rotor = rotordyn::assembly::Rotor::Fe {
+                model: Box::new(model.clone()),
+                sys: sys.clone(),
+            };
+            let run = run_with(
+                &rotor,
                 build_nonlinear(&model, &sys).unwrap(),
                 &TransientOptions {
                     speed: SpeedProfile::Constant(speed),
