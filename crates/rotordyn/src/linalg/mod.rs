@@ -2,4 +2,5 @@
 
 pub mod band;
 pub mod eig;
+pub mod krylov;
 pub mod reduced;

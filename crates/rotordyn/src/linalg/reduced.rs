@@ -236,10 +236,10 @@ pub fn lowest_quadratic_eigen(
 /// Banded M, D, K with a common band, and their norms.
 #[derive(Debug, Clone)]
 pub struct BandSystem {
-    m: BandMatrix<f64>,
-    d: BandMatrix<f64>,
-    k: BandMatrix<f64>,
-    norms: [f64; 3],
+    pub(crate) m: BandMatrix<f64>,
+    pub(crate) d: BandMatrix<f64>,
+    pub(crate) k: BandMatrix<f64>,
+    pub(crate) norms: [f64; 3],
 }
 
 impl BandSystem {
@@ -253,8 +253,26 @@ impl BandSystem {
         }
     }
 
+    /// The banded problem of dense M, D, K (common band from their nonzeros).
+    pub fn from_dense(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result<BandSystem> {
+        let (kl, ku) = [m, d, k]
+            .iter()
+            .map(|a| bandwidths(a))
+            .fold((0, 0), |(l, u), (kl, ku)| (l.max(kl), u.max(ku)));
+        Ok(BandSystem::new(
+            BandMatrix::from_dense_with(m, kl, ku)?,
+            BandMatrix::from_dense_with(d, kl, ku)?,
+            BandMatrix::from_dense_with(k, kl, ku)?,
+        ))
+    }
+
+    /// Order of the problem.
+    pub fn n(&self) -> usize {
+        self.m.n
+    }
+
     /// Frequency scale √(max K_ii / M_ii), at least 1 (as [`frequency_scale`]).
-    fn frequency_scale(&self) -> f64 {
+    pub(crate) fn frequency_scale(&self) -> f64 {
         (0..self.m.n)
             .filter(|&i| self.m.get(i, i) > 0.0)
             .map(|i| (self.k.get(i, i).abs() / self.m.get(i, i)).sqrt())
@@ -264,14 +282,29 @@ impl BandSystem {
 }
 
 /// Scratch space of the refinement of one eigenvalue.
-struct Work {
+pub(crate) struct Work {
     t: BandMatrix<c64>,
     lu: BandLu<c64>,
-    mx: Vec<c64>,
-    dx: Vec<c64>,
-    kx: Vec<c64>,
+    pub(crate) mx: Vec<c64>,
+    pub(crate) dx: Vec<c64>,
+    pub(crate) kx: Vec<c64>,
     mv: Vec<c64>,
     rhs: Vec<c64>,
+}
+
+impl Work {
+    /// Scratch for a system of order `n` with bandwidths `kl`, `ku`.
+    pub(crate) fn new(n: usize, kl: usize, ku: usize) -> Work {
+        Work {
+            t: BandMatrix::zeros(n, kl, ku),
+            lu: BandLu::empty(),
+            mx: vec![c64::new(0.0, 0.0); n],
+            dx: vec![c64::new(0.0, 0.0); n],
+            kx: vec![c64::new(0.0, 0.0); n],
+            mv: vec![c64::new(0.0, 0.0); n],
+            rhs: vec![c64::new(0.0, 0.0); n],
+        }
+    }
 }
 
 fn dot(a: &[c64], b: &[c64]) -> c64 {
@@ -284,7 +317,7 @@ fn norm2(a: &[c64]) -> f64 {
 
 impl BandSystem {
     /// Computes M x, D x, K x into the work vectors.
-    fn apply(&self, x: &[c64], w: &mut Work) {
+    pub(crate) fn apply(&self, x: &[c64], w: &mut Work) {
         // One pass over the common band for all three products.
         let (n, kl, ku) = (self.m.n, self.m.kl, self.m.ku);
         let ld = kl + ku + 1;
@@ -307,7 +340,7 @@ impl BandSystem {
     }
 
     /// Relative residual of (λ, x) from the products in `w`.
-    fn residual(&self, lambda: c64, x: &[c64], w: &Work) -> f64 {
+    pub(crate) fn residual(&self, lambda: c64, x: &[c64], w: &Work) -> f64 {
         let l2 = lambda * lambda;
         let r: f64 = (0..x.len())
             .map(|i| (l2 * w.mx[i] + lambda * w.dx[i] + w.kx[i]).norm_sqr())
@@ -323,7 +356,7 @@ impl BandSystem {
     }
 
     /// Root of λ² x*Mx + λ x*Dx + x*Kx = 0 nearest `sigma` (one-sided Rayleigh functional).
-    fn rayleigh(&self, x: &[c64], sigma: c64, w: &Work) -> c64 {
+    pub(crate) fn rayleigh(&self, x: &[c64], sigma: c64, w: &Work) -> c64 {
         let a = dot(x, &w.mx);
         let b = dot(x, &w.dx);
         let c = dot(x, &w.kx);
@@ -353,7 +386,7 @@ impl BandSystem {
 
     /// Inverse iteration with shift `sigma0` from `x0`; the shift follows the Rayleigh
     /// functional after `fixed_steps` steps. Returns the pair with the smallest residual.
-    fn refine(
+    pub(crate) fn refine(
         &self,
         sigma0: c64,
         x0: &[c64],
@@ -546,15 +579,7 @@ pub fn lowest_from_projection(
     let scale = sys.frequency_scale();
     let rigid_tol = RIGID_FRACTION * scale;
     let osc_tol = OSCILLATING_FRACTION * scale;
-    let mut work = Work {
-        t: BandMatrix::zeros(n, kl, ku),
-        lu: BandLu::empty(),
-        mx: vec![c64::new(0.0, 0.0); n],
-        dx: vec![c64::new(0.0, 0.0); n],
-        kx: vec![c64::new(0.0, 0.0); n],
-        mv: vec![c64::new(0.0, 0.0); n],
-        rhs: vec![c64::new(0.0, 0.0); n],
-    };
+    let mut work = Work::new(n, kl, ku);
 
     let mut values = Vec::new();
     let mut vecs: Vec<Vec<c64>> = Vec::new();

@@ -1,0 +1,298 @@
+//! Lowest eigenpairs of (λ²M + λD + K) x = 0 for banded M, D, K by shift-invert
+//! Krylov–Schur on the first-order form (theory: docs/theory/eigensolver.md).
+//!
+//! The operator (A − σI)⁻¹ is applied through one banded complex LU of
+//! T(σ) = σ²M + σD + K ([`operator`]); the eigenvalues nearest σ are the largest of the
+//! operator and converge first. The basis is restarted by keeping a partial Schur basis of
+//! the wanted Ritz values ([`basis`]); converged pairs are locked by zeroing their coupling
+//! to the residual vector, and a fresh start vector orthogonal to them then checks that no
+//! eigenvalue inside the wanted disk was missed (a Krylov space of one start vector holds
+//! only one vector of each multiple eigenvalue, e.g. the x and y planes of an isotropic rotor
+//! at rest). Every reported pair is checked on the quadratic problem.
+
+mod basis;
+mod operator;
+#[cfg(test)]
+mod tests;
+
+use faer::{c64, Mat};
+
+use self::basis::KrylovBasis;
+use self::operator::ShiftInvert;
+use super::eig::QuadraticEigen;
+use super::reduced::{BandSystem, Work, OSCILLATING_FRACTION, REFINE_TOLERANCE, RIGID_FRACTION};
+use crate::error::{Error, Result};
+
+/// Relative Arnoldi residual ‖S z − θ z‖ / |θ| below which a Ritz pair has converged.
+///
+/// Shift-invert Ritz values of the wanted (largest) θ reach about ε·|θ_max| absolute, so
+/// 1e-12 relative to the pair's own θ is attainable for pairs within ~10³ of the largest;
+/// the pair is then checked (and if need be polished) on the quadratic problem.
+pub const ARNOLDI_TOLERANCE: f64 = 1e-12;
+
+/// Relative Arnoldi residual accepted for rigid-body pairs (a double zero of the
+/// second-order problem is a Jordan block of the first-order form: its Ritz values converge
+/// only to about √ε).
+const RIGID_ARNOLDI_TOLERANCE: f64 = 1e-6;
+
+/// Relative residual on the quadratic problem accepted for rigid-body pairs (√ε, as the
+/// Jordan block of a double zero allows).
+const RIGID_RESIDUAL: f64 = 1e-7;
+
+/// Options of [`lowest_quadratic_krylov`].
+#[derive(Debug, Clone)]
+pub struct KrylovOptions {
+    /// Number of oscillating pairs (Im λ > 0) wanted, lowest |λ| first.
+    pub n_wanted: usize,
+    /// Maximum number of restarts before giving up.
+    pub max_restarts: usize,
+    /// Basis size (None: from `n_wanted`).
+    pub max_dim: Option<usize>,
+}
+
+impl KrylovOptions {
+    /// The lowest `n_wanted` modes with default limits.
+    pub fn lowest(n_wanted: usize) -> KrylovOptions {
+        KrylovOptions {
+            n_wanted,
+            max_restarts: 80,
+            max_dim: None,
+        }
+    }
+}
+
+/// Result of [`lowest_quadratic_krylov`].
+#[derive(Debug, Clone)]
+pub struct KrylovEigen {
+    /// Rigid-body pairs first (|λ| < RIGID_FRACTION·s, both members of each double zero),
+    /// then the oscillating pairs by increasing |λ|.
+    pub eigen: QuadraticEigen,
+    /// Relative residual of each pair on the quadratic problem.
+    pub residuals: Vec<f64>,
+    /// Number of leading rigid-body pairs.
+    pub n_rigid: usize,
+    /// Operator applications (banded solves).
+    pub applications: usize,
+    /// Restarts of the basis.
+    pub restarts: usize,
+}
+
+/// The rigid-body pairs and the lowest `opts.n_wanted` oscillating pairs of
+/// (λ²M + λD + K) x = 0, with every eigenvalue of smaller modulus among them.
+///
+/// Contract (s = √(max K_ii/M_ii), at least 1): eigenvalues with |λ| < RIGID_FRACTION·s are
+/// rigid-body pairs (residual below √ε); of the others, those with
+/// Im λ > OSCILLATING_FRACTION·s are reported (conjugates and real, overdamped eigenvalues are
+/// not), each with relative residual below [`REFINE_TOLERANCE`] (polished by inverse
+/// iteration when the Ritz pair alone does not reach it). Modes tied with the last wanted one
+/// may be returned too. Vectors are displacement parts of unit 2-norm.
+///
+/// Errors ([`Error::Numerical`]) when T(σ) cannot be factored at any trial shift, the
+/// iteration does not converge within `max_restarts`, or a pair fails its residual check:
+/// the caller then uses the dense solver.
+pub fn lowest_quadratic_krylov(sys: &BandSystem, opts: &KrylovOptions) -> Result<KrylovEigen> {
+    let n = sys.m.n;
+    let n_state = 2 * n;
+    let scale_hi = sys.frequency_scale();
+    let rigid_tol = RIGID_FRACTION * scale_hi;
+    let osc_tol = OSCILLATING_FRACTION * scale_hi;
+    // σ = 0 orders the eigenvalues by |λ|; a singular K (rigid-body modes) moves it just off.
+    let mut op = match ShiftInvert::new(sys, c64::new(0.0, 0.0), 1.0) {
+        Ok(op) => op,
+        Err(_) => ShiftInvert::new(sys, c64::new(-rigid_tol, 0.0), 1.0)?,
+    };
+    let mut vscale = velocity_scale(&mut op);
+    if op.sigma() == c64::new(0.0, 0.0) && vscale < rigid_tol {
+        // K is singular to working precision (rigid-body modes): at σ = 0 their θ would
+        // dwarf the flexible ones beyond the precision of the basis. At σ = −RIGID_FRACTION·s
+        // they stay within a modest factor of the lowest flexible modes.
+        op.refactor(c64::new(-rigid_tol, 0.0))?;
+        vscale = velocity_scale(&mut op);
+    }
+    op.set_scale(vscale.max(rigid_tol).max(1e-3 * scale_hi));
+    let sigma = op.sigma();
+
+    let target = 2 * opts.n_wanted + 4;
+    let m = opts
+        .max_dim
+        .unwrap_or((2 * target + 12).max(24))
+        .min(n_state);
+    let mut basis = KrylovBasis::new(n_state, m, 0x5eed_0f_7a11);
+    basis.start_random();
+    // Radius of the wanted disk at the last check with a fresh vector.
+    let mut checked_radius: Option<f64> = None;
+    let mut restarts = 0;
+    loop {
+        basis.expand(&mut op, m)?;
+        let ritz = basis.ritz()?;
+        let k = ritz.theta.len();
+        let mut order: Vec<usize> = (0..k).collect();
+        order.sort_by(|&a, &b| ritz.theta[b].norm().total_cmp(&ritz.theta[a].norm()));
+        let lam = |i: usize| sigma + 1.0 / ritz.theta[i];
+        // Longest converged prefix (nearest σ first) up to the wanted count and its ties.
+        let (mut prefix, mut n_osc, mut radius) = (0, 0, 0.0f64);
+        for &i in &order {
+            let th = ritz.theta[i].norm();
+            let l = lam(i);
+            let dist = (l - sigma).norm();
+            if n_osc >= opts.n_wanted && dist > radius * (1.0 + 1e-9) {
+                break;
+            }
+            let tol = if l.norm() < rigid_tol {
+                RIGID_ARNOLDI_TOLERANCE
+            } else {
+                ARNOLDI_TOLERANCE
+            };
+            if !(ritz.residual[i] <= tol * th) {
+                break;
+            }
+            prefix += 1;
+            radius = dist;
+            if l.im > osc_tol && l.norm() >= rigid_tol {
+                n_osc += 1;
+            }
+        }
+        let done = n_osc >= opts.n_wanted || prefix == n_state;
+        if done {
+            let confirmed = checked_radius.is_some_and(|r| radius >= r * (1.0 - 1e-9));
+            if confirmed || prefix == n_state {
+                return finish(
+                    sys,
+                    &basis,
+                    &ritz,
+                    &order[..prefix],
+                    sigma,
+                    op.scale(),
+                    restarts,
+                    op.applications,
+                );
+            }
+            // Lock the converged pairs and look again from a fresh vector.
+            checked_radius = Some(radius);
+            basis.restart(&ritz, &order[..prefix], true);
+            if !basis.fresh_residual() {
+                return finish(
+                    sys,
+                    &basis,
+                    &ritz,
+                    &order[..prefix],
+                    sigma,
+                    op.scale(),
+                    restarts,
+                    op.applications,
+                );
+            }
+        } else {
+            if prefix + 4 >= m || restarts >= opts.max_restarts {
+                return Err(Error::Numerical(format!(
+                    "Krylov: {n_osc} of {} wanted pairs converged after {restarts} restarts \
+                     (basis {m}, {prefix} locked)",
+                    opts.n_wanted
+                )));
+            }
+            let keep = (prefix + (m - prefix) / 2)
+                .max(target.min(m - 2))
+                .min(m - 2);
+            basis.restart(&ritz, &order[..keep], false);
+        }
+        restarts += 1;
+    }
+}
+
+/// Estimate of the smallest |λ − σ| from three power steps of S (operator counts reset).
+fn velocity_scale(op: &mut ShiftInvert) -> f64 {
+    let n = op.dim();
+    let mut rng = basis::Lcg(0x0ddba11);
+    let mut z: Vec<c64> = (0..n).map(|_| c64::new(rng.next(), 0.0)).collect();
+    let mut w = vec![c64::new(0.0, 0.0); n];
+    let mut theta = 0.0;
+    for _ in 0..3 {
+        let nz = z.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+        op.apply(&z, &mut w);
+        let nw = w.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+        if !(nw.is_finite() && nw > 0.0) {
+            return 0.0;
+        }
+        theta = nw / nz;
+        std::mem::swap(&mut z, &mut w);
+    }
+    op.applications = 0;
+    1.0 / theta
+}
+
+/// Extracts, checks and sorts the converged pairs `chosen` of the basis.
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    sys: &BandSystem,
+    basis: &KrylovBasis,
+    ritz: &basis::Ritz,
+    chosen: &[usize],
+    sigma: c64,
+    _scale: f64,
+    restarts: usize,
+    applications: usize,
+) -> Result<KrylovEigen> {
+    let n = sys.m.n;
+    let scale_hi = sys.frequency_scale();
+    let rigid_tol = RIGID_FRACTION * scale_hi;
+    let osc_tol = OSCILLATING_FRACTION * scale_hi;
+    let mut work = Work::new(n, sys.m.kl, sys.m.ku);
+    let mut z = vec![c64::new(0.0, 0.0); 2 * n];
+    let mut rigid: Vec<(c64, Vec<c64>, f64)> = Vec::new();
+    let mut osc: Vec<(c64, Vec<c64>, f64)> = Vec::new();
+    for &i in chosen {
+        let l0 = sigma + 1.0 / ritz.theta[i];
+        if l0.norm() >= rigid_tol && l0.im <= osc_tol {
+            continue; // conjugate or overdamped
+        }
+        basis.lift(ritz.y.col_as_slice(i), &mut z);
+        let mut x = z[..n].to_vec();
+        let nx = x.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+        if !(nx > 0.0 && nx.is_finite()) {
+            return Err(Error::Numerical(
+                "Krylov: a Ritz vector has no displacement part".into(),
+            ));
+        }
+        x.iter_mut().for_each(|v| *v /= nx);
+        sys.apply(&x, &mut work);
+        if l0.norm() < rigid_tol {
+            // A rigid-body vector satisfies K x ≈ 0 to about √ε (Jordan block); anything
+            // worse is a Ritz value lost below the working precision of the spectrum.
+            let res = sys.residual(l0, &x, &work);
+            if !(res < RIGID_RESIDUAL) {
+                return Err(Error::Numerical(format!(
+                    "Krylov: near-zero pair {l0} has residual {res:.1e}"
+                )));
+            }
+            rigid.push((l0, x, res));
+            continue;
+        }
+        let l1 = sys.rayleigh(&x, l0, &work);
+        let res = sys.residual(l1, &x, &work);
+        if res < REFINE_TOLERANCE {
+            osc.push((l1, x, res));
+            continue;
+        }
+        let (l2, x2, r2) = sys.refine(l1, &x, 0, &mut work);
+        if r2 >= REFINE_TOLERANCE || (l2 - l0).norm() > 1e-6 * l0.norm() {
+            return Err(Error::Numerical(format!(
+                "Krylov: pair {l0} failed its residual check ({r2:.1e} after polishing)"
+            )));
+        }
+        osc.push((l2, x2, r2));
+    }
+    osc.sort_by(|a, b| a.0.norm().total_cmp(&b.0.norm()));
+    let n_rigid = rigid.len();
+    let all: Vec<(c64, Vec<c64>, f64)> = rigid.into_iter().chain(osc).collect();
+    let vectors = Mat::from_fn(n, all.len(), |i, j| all[j].1[i]);
+    Ok(KrylovEigen {
+        eigen: QuadraticEigen {
+            values: all.iter().map(|p| p.0).collect(),
+            vectors,
+        },
+        residuals: all.iter().map(|p| p.2).collect(),
+        n_rigid,
+        applications,
+        restarts,
+    })
+}
