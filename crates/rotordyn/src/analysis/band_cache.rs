@@ -1,102 +1,128 @@
-//! Banded matrices of one DOF block and their projections on a reduced basis, kept for a
-//! whole speed sweep: only the bearing entries are restamped at each speed.
+//! Banded matrices of the uncoupled DOF blocks of a system, kept for a whole speed sweep:
+//! only the bearing entries are restamped at each speed. Nothing here is n×n.
 
 use faer::Mat;
 
 use crate::assembly::RotorSystem;
-use crate::linalg::band::{bandwidths, BandMatrix};
-use crate::linalg::eig::submatrix;
-use crate::linalg::reduced::{project, BandSystem, ReducedBasis};
+use crate::linalg::band::BandMatrix;
+use crate::linalg::reduced::BandSystem;
 
-/// The speed-independent part of a block, banded and projected.
-pub(crate) struct BandCache {
+/// Groups of DOFs that no nonzero of M, C, G, K (bearings at any of `speeds` included)
+/// couples to each other, each sorted; found from the bands in O(n · bandwidth).
+pub(crate) fn band_blocks(sys: &RotorSystem, speeds: &[f64]) -> Vec<Vec<usize>> {
+    let n = sys.n();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(p: &mut [usize], mut i: usize) -> usize {
+        while p[i] != i {
+            p[i] = p[p[i]];
+            i = p[i];
+        }
+        i
+    }
+    let join = |p: &mut Vec<usize>, i: usize, j: usize| {
+        let (ri, rj) = (root(p, i), root(p, j));
+        if ri != rj {
+            p[ri.max(rj)] = ri.min(rj);
+        }
+    };
+    for a in [&sys.m0, &sys.c0, &sys.g, &sys.k0] {
+        let b = a.band();
+        for j in 0..n {
+            let i0 = j.saturating_sub(b.ku);
+            let i1 = (j + b.kl).min(n - 1);
+            for i in i0..=i1 {
+                if i != j && b.get(i, j) != 0.0 {
+                    join(&mut parent, i, j);
+                }
+            }
+        }
+    }
+    for &w in speeds {
+        sys.for_each_bearing_entry(w, |_, i, j, v| {
+            if i != j && v != 0.0 {
+                join(&mut parent, i, j);
+            }
+        });
+    }
+    let mut blocks: Vec<Vec<usize>> = Vec::new();
+    let mut slot = vec![usize::MAX; n];
+    for i in 0..n {
+        let r = root(&mut parent, i);
+        if slot[r] == usize::MAX {
+            slot[r] = blocks.len();
+            blocks.push(vec![]);
+        }
+        blocks[slot[r]].push(i);
+    }
+    blocks
+}
+
+/// The speed-independent band matrices of one block and where bearings stamp into it.
+pub(crate) struct BlockBands {
+    /// Global DOF indices of the block, sorted.
+    pub idx: Vec<usize>,
     /// Global index → position in the block (usize::MAX outside).
     local: Vec<usize>,
-    /// M, C, G, K without bearings.
+    /// M, C, G, K without bearings, on a band that also holds the bearing entries.
     parts: [BandMatrix<f64>; 4],
-    /// Their projections Φᵀ A Φ.
-    projected: [Mat<f64>; 4],
-    /// Block position → row of `phi_rows` for the DOFs bearings touch (usize::MAX otherwise).
-    bearing_row: Vec<usize>,
-    /// The basis rows of those DOFs, row-major (r × nb).
-    phi_rows: Vec<f64>,
 }
 
-/// A block's banded problem at one speed, with its projections [M, D, K].
-pub(crate) struct BlockProblem {
-    /// λ²M + λD + K, banded.
-    pub system: BandSystem,
-    /// Φᵀ M Φ, Φᵀ D Φ, Φᵀ K Φ.
-    pub projected: [Mat<f64>; 3],
-}
-
-impl BandCache {
-    /// Caches the block `idx` of `sys`; `None` when some bearing entry at `speeds` falls
-    /// outside the band of the structure (the caller then uses dense blocks).
-    pub fn new(
-        sys: &RotorSystem,
-        idx: &[usize],
-        basis: &ReducedBasis,
-        speeds: &[f64],
-    ) -> Option<BandCache> {
+impl BlockBands {
+    /// The block `idx` of `sys`, its band wide enough for the bearing entries at `speeds`.
+    pub fn new(sys: &RotorSystem, idx: Vec<usize>, speeds: &[f64]) -> BlockBands {
         let mut local = vec![usize::MAX; sys.n()];
         for (l, &g) in idx.iter().enumerate() {
             local[g] = l;
         }
-        let dense = [&sys.m0, &sys.c0, &sys.g, &sys.k0].map(|a| submatrix(a, idx));
+        let globals = [&sys.m0, &sys.c0, &sys.g, &sys.k0].map(|a| a.band());
         let (mut kl, mut ku) = (0, 0);
-        for a in &dense {
-            let (l, u) = bandwidths(a);
-            kl = kl.max(l);
-            ku = ku.max(u);
-        }
-        let mut bearing_row = vec![usize::MAX; idx.len()];
-        let mut rows = Vec::new();
+        let visit = |f: &mut dyn FnMut(usize, usize, usize, f64)| {
+            for (p, b) in globals.iter().enumerate() {
+                for (lj, &gj) in idx.iter().enumerate() {
+                    let i0 = gj.saturating_sub(b.ku);
+                    let i1 = (gj + b.kl).min(b.n - 1);
+                    for gi in i0..=i1 {
+                        let li = local[gi];
+                        let v = b.get(gi, gj);
+                        if li != usize::MAX && v != 0.0 {
+                            f(p, li, lj, v);
+                        }
+                    }
+                }
+            }
+        };
+        visit(&mut |_, i, j, _| {
+            kl = kl.max(i.saturating_sub(j));
+            ku = ku.max(j.saturating_sub(i));
+        });
         for &w in speeds {
             sys.for_each_bearing_entry(w, |_, i, j, _| {
                 let (i, j) = (local[i], local[j]);
                 if i != usize::MAX && j != usize::MAX {
                     kl = kl.max(i.saturating_sub(j));
                     ku = ku.max(j.saturating_sub(i));
-                    for r in [i, j] {
-                        if bearing_row[r] == usize::MAX {
-                            bearing_row[r] = rows.len();
-                            rows.push(r);
-                        }
-                    }
                 }
             });
         }
-        let parts = dense
-            .each_ref()
-            .map(|a| BandMatrix::from_dense_with(a, kl, ku).expect("band from its own widths"));
-        let phi = basis.vectors();
-        let projected = parts.each_ref().map(|a| project(a, phi));
-        let nb = phi.ncols();
-        let mut phi_rows = Vec::with_capacity(rows.len() * nb);
-        for &r in &rows {
-            phi_rows.extend((0..nb).map(|a| phi[(r, a)]));
-        }
-        Some(BandCache {
-            local,
-            parts,
-            projected,
-            bearing_row,
-            phi_rows,
-        })
+        let nb = idx.len();
+        let mut parts = std::array::from_fn(|_| BandMatrix::zeros(nb, kl, ku));
+        visit(&mut |p, i, j, v| parts[p].add(i, j, v));
+        BlockBands { idx, local, parts }
     }
 
-    /// The block's problem at `speed` with basis `phi`; `None` if a bearing entry leaves
-    /// the cached band (a speed outside those given to [`BandCache::new`]).
-    pub fn at(&self, sys: &RotorSystem, speed: f64, phi: &Mat<f64>) -> Option<BlockProblem> {
+    /// Number of DOFs of the block.
+    pub fn len(&self) -> usize {
+        self.idx.len()
+    }
+
+    /// M, D = C + ΩG and K of the block at `speed`, banded; `None` when a bearing entry
+    /// falls outside the band (a speed whose bearing pattern was not seen by `new`).
+    pub fn at(&self, sys: &RotorSystem, speed: f64) -> Option<BandSystem> {
         let [m0, c0, g, k0] = &self.parts;
-        let (mut m, mut c, mut k) = (m0.clone(), c0.clone(), k0.clone());
-        let [pm0, pc0, pg, pk0] = &self.projected;
-        let (mut pm, mut pc, mut pk) = (pm0.clone(), pc0.clone(), pk0.clone());
-        let nb = phi.ncols();
-        let r = self.phi_rows.len() / nb.max(1);
-        // Bearing entries per kind on the bearing rows: B (r × r), then Φ_Rᵀ B Φ_R.
-        let mut b = [vec![0.0; r * r], vec![0.0; r * r], vec![0.0; r * r]];
+        let (mut m, mut d, mut k) = (m0.clone(), c0.clone(), k0.clone());
+        for (di, gi) in d.data.iter_mut().zip(&g.data) {
+            *di += speed * gi;
+        }
         let mut inside = true;
         sys.for_each_bearing_entry(speed, |kind, i, j, v| {
             let (i, j) = (self.local[i], self.local[j]);
@@ -105,58 +131,54 @@ impl BandCache {
             }
             let band = match kind {
                 0 => &mut k,
-                1 => &mut c,
+                1 => &mut d,
                 _ => &mut m,
             };
-            let (ri, rj) = (self.bearing_row[i], self.bearing_row[j]);
-            if !band.in_band(i, j) || ri == usize::MAX || rj == usize::MAX {
+            if band.in_band(i, j) {
+                band.add(i, j, v);
+            } else if v != 0.0 {
                 inside = false;
+            }
+        });
+        inside.then(|| BandSystem::new(m, d, k))
+    }
+
+    /// Dense M, D, K of the block at `speed` (for small blocks).
+    pub fn dense_at(&self, sys: &RotorSystem, speed: f64) -> [Mat<f64>; 3] {
+        let nb = self.len();
+        let [m0, c0, g, k0] = &self.parts;
+        let mut m = m0.to_dense();
+        let mut d = Mat::from_fn(nb, nb, |i, j| c0.get(i, j) + speed * g.get(i, j));
+        let mut k = k0.to_dense();
+        sys.for_each_bearing_entry(speed, |kind, i, j, v| {
+            let (i, j) = (self.local[i], self.local[j]);
+            if i == usize::MAX || j == usize::MAX {
                 return;
             }
-            band.add(i, j, v);
-            b[kind.min(2)][ri * r + rj] += v;
-        });
-        let pr = &self.phi_rows;
-        let mut t = vec![0.0; nb];
-        for (kind, proj) in [(0, &mut pk), (1, &mut pc), (2, &mut pm)] {
-            for ri in 0..r {
-                // t = Σ_j B[ri, j] φ_j
-                t.fill(0.0);
-                let mut any = false;
-                for rj in 0..r {
-                    let v = b[kind][ri * r + rj];
-                    if v != 0.0 {
-                        any = true;
-                        for (ta, pa) in t.iter_mut().zip(&pr[rj * nb..(rj + 1) * nb]) {
-                            *ta += v * pa;
-                        }
-                    }
-                }
-                if !any {
-                    continue;
-                }
-                let phi_i = &pr[ri * nb..(ri + 1) * nb];
-                for (bcol, &tb) in t.iter().enumerate() {
-                    if tb == 0.0 {
-                        continue;
-                    }
-                    let col = proj.col_as_slice_mut(bcol);
-                    for (pa, &fa) in col.iter_mut().zip(phi_i) {
-                        *pa += fa * tb;
-                    }
-                }
+            match kind {
+                0 => k[(i, j)] += v,
+                1 => d[(i, j)] += v,
+                _ => m[(i, j)] += v,
             }
+        });
+        [m, d, k]
+    }
+
+    /// True when nothing in the block depends on speed between `lo` and `hi`: no gyroscopic
+    /// entries, and the same bearing entries at both ends.
+    pub fn is_constant(&self, sys: &RotorSystem, lo: f64, hi: f64) -> bool {
+        if self.parts[2].data.iter().any(|v| *v != 0.0) {
+            return false;
         }
-        if !inside {
-            return None;
-        }
-        for (ci, gi) in c.data.iter_mut().zip(&g.data) {
-            *ci += speed * gi;
-        }
-        let pd = Mat::from_fn(nb, nb, |a, b| pc[(a, b)] + speed * pg[(a, b)]);
-        Some(BlockProblem {
-            system: BandSystem::new(m, c, k),
-            projected: [pm, pd, pk],
-        })
+        let entries = |w: f64| {
+            let mut e = Vec::new();
+            sys.for_each_bearing_entry(w, |kind, i, j, v| {
+                if self.local[i] != usize::MAX && self.local[j] != usize::MAX {
+                    e.push((kind, i, j, v));
+                }
+            });
+            e
+        };
+        entries(lo) == entries(hi)
     }
 }

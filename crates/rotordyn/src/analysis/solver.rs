@@ -1,33 +1,44 @@
 //! Eigen-solution strategy for one assembled system: uncoupled DOF blocks, each solved
-//! densely (small blocks, or all modes wanted) or by the reduced basis with refinement
-//! (large blocks, few modes), the basis built once for a whole speed sweep.
+//! densely (small blocks, or all modes wanted) or by shift-invert Krylov–Schur on its band
+//! (large blocks, few modes), with the dense solver as the fallback of a failed Krylov solve.
+//! Nothing n×n is formed for large blocks.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use faer::{c64, Mat};
 
-use crate::assembly::{RotorSystem, SystemMatrices};
+use crate::assembly::RotorSystem;
 use crate::error::Result;
-use crate::linalg::eig::{
-    dense_quadratic_eigen, submatrix, uncoupled_blocks, undamped_symmetric_eigen, QuadraticEigen,
-};
-use crate::linalg::reduced::{
-    default_basis_size, lowest_from_projection, lowest_quadratic_eigen_detailed, ReducedBasis,
-};
+use crate::linalg::eig::{dense_quadratic_eigen, undamped_symmetric_eigen, QuadraticEigen};
+use crate::linalg::krylov::{lowest_quadratic_krylov, KrylovOptions};
 
-use super::band_cache::BandCache;
+use super::band_cache::{band_blocks, BlockBands};
 
-/// Blocks with more DOFs than this use the reduced solver when only some modes are wanted.
+/// Blocks with more DOFs than this use the Krylov solver when only some modes are wanted
+/// (crossover measured on uniform shafts and the ROSS compressor: docs/benchmarks.md).
 pub const DENSE_LIMIT: usize = 120;
 
 enum Method {
     Dense,
-    Reduced(ReducedBasis, Option<Box<BandCache>>),
+    Krylov,
     /// Nothing in the block depends on speed: solved once.
     Fixed(QuadraticEigen),
 }
 
 struct Block {
-    idx: Vec<usize>,
+    bands: BlockBands,
     method: Method,
+}
+
+/// Which solver the blocks use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Strategy {
+    /// Dense for blocks up to [`DENSE_LIMIT`] DOFs or when all modes are wanted, else Krylov.
+    Auto,
+    /// Dense for every block.
+    Dense,
+    /// Krylov for every block when some modes are wanted (dense only as the fallback).
+    Krylov,
 }
 
 /// Eigen-solver set up for a system and a speed range.
@@ -35,6 +46,7 @@ pub struct EigenSolver<'a> {
     sys: &'a RotorSystem,
     blocks: Vec<Block>,
     n_wanted: Option<usize>,
+    fallbacks: AtomicUsize,
 }
 
 impl<'a> EigenSolver<'a> {
@@ -44,65 +56,53 @@ impl<'a> EigenSolver<'a> {
         speeds: &[f64],
         n_wanted: Option<usize>,
     ) -> Result<EigenSolver<'a>> {
+        Self::with_strategy(sys, speeds, n_wanted, Strategy::Auto)
+    }
+
+    /// [`EigenSolver::new`] with the block solvers chosen by `strategy`.
+    pub fn with_strategy(
+        sys: &'a RotorSystem,
+        speeds: &[f64],
+        n_wanted: Option<usize>,
+        strategy: Strategy,
+    ) -> Result<EigenSolver<'a>> {
+        let fallbacks = AtomicUsize::new(0);
         let lo = speeds.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = speeds.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 0.0) };
-        let at_lo = sys.matrices_at(lo);
-        let at_hi = sys.matrices_at(hi);
-        // Couplings from every matrix at both ends of the range, gyroscopics included.
-        let blocks = uncoupled_blocks(&[
-            &at_lo.m, &at_lo.c, &at_lo.k, &at_hi.m, &at_hi.c, &at_hi.k, &sys.g,
-        ]);
-        let blocks = blocks
+        let ends = [lo, hi];
+        let pattern: &[f64] = if speeds.is_empty() { &ends } else { speeds };
+        let blocks = band_blocks(sys, &ends)
             .into_iter()
             .map(|idx| {
-                let sub = |a: &Mat<f64>| submatrix(a, &idx);
-                let constant = sub(&sys.g).col_iter().all(|c| c.iter().all(|v| *v == 0.0))
-                    && [
-                        (&at_lo.m, &at_hi.m),
-                        (&at_lo.c, &at_hi.c),
-                        (&at_lo.k, &at_hi.k),
-                    ]
-                    .iter()
-                    .all(|(a, b)| sub(a) == sub(b));
-                let method = match n_wanted {
-                    _ if constant && speeds.len() > 1 => {
-                        let (m, k) = (sub(&at_lo.m), sub(&at_lo.k));
-                        let scale = (0..m.nrows())
-                            .filter(|&i| m[(i, i)] > 0.0)
-                            .map(|i| (k[(i, i)].abs() / m[(i, i)]).sqrt())
-                            .fold(1.0, f64::max);
-                        let c = sub(&at_lo.c);
-                        let undamped = c.col_iter().all(|col| col.iter().all(|v| *v == 0.0));
-                        let e = match undamped.then(|| undamped_symmetric_eigen(&m, &k)) {
-                            Some(Some(e)) => e,
-                            _ => dense_quadratic_eigen(&m, &c, &k)?,
-                        };
-                        Method::Fixed(lowest_only(e, n_wanted, scale))
-                    }
-                    Some(w) if idx.len() > DENSE_LIMIT => {
-                        let m = sub(&at_lo.m);
-                        let size = default_basis_size(w, idx.len());
-                        // Speed-dependent bearings: half the basis from each end of the range.
-                        let (ks, size) = if sub(&at_lo.k) != sub(&at_hi.k) {
-                            (vec![sub(&at_lo.k), sub(&at_hi.k)], size.div_ceil(2))
-                        } else {
-                            (vec![sub(&at_lo.k)], size)
-                        };
-                        let basis = ReducedBasis::new(&m, &ks, size)?;
-                        let cache = BandCache::new(sys, &idx, &basis, speeds).map(Box::new);
-                        Method::Reduced(basis, cache)
-                    }
-                    _ => Method::Dense,
+                let bands = BlockBands::new(sys, idx, pattern);
+                let large = n_wanted.is_some()
+                    && match strategy {
+                        Strategy::Auto => bands.len() > DENSE_LIMIT,
+                        Strategy::Dense => false,
+                        Strategy::Krylov => true,
+                    };
+                let method = if speeds.len() > 1 && bands.is_constant(sys, lo, hi) {
+                    Method::Fixed(fixed_solve(sys, &bands, lo, n_wanted, large, &fallbacks)?)
+                } else if large {
+                    Method::Krylov
+                } else {
+                    Method::Dense
                 };
-                Ok(Block { idx, method })
+                Ok(Block { bands, method })
             })
             .collect::<Result<Vec<_>>>()?;
         Ok(EigenSolver {
             sys,
             blocks,
             n_wanted,
+            fallbacks,
         })
+    }
+
+    /// How many Krylov block solves so far fell back to the dense solver.
+    pub fn fallbacks(&self) -> usize {
+        self.fallbacks.load(Ordering::Relaxed)
     }
 
     /// Eigenpairs at `speed`, displacement parts embedded in the full DOF vector.
@@ -112,18 +112,19 @@ impl<'a> EigenSolver<'a> {
         for b in &self.blocks {
             let e = match &b.method {
                 Method::Fixed(e) => std::borrow::Cow::Borrowed(e),
-                method => {
-                    let cached = match method {
-                        Method::Reduced(basis, Some(cache)) => self.cached(cache, speed, basis)?,
-                        _ => None,
-                    };
-                    std::borrow::Cow::Owned(match cached {
-                        Some(e) => e,
-                        None => self.block_solve(method, speed, &b.idx)?,
-                    })
+                Method::Krylov => std::borrow::Cow::Owned(krylov_or_dense(
+                    self.sys,
+                    &b.bands,
+                    speed,
+                    self.n_wanted.unwrap_or(0),
+                    &self.fallbacks,
+                )?),
+                Method::Dense => {
+                    let [m, d, k] = b.bands.dense_at(self.sys, speed);
+                    std::borrow::Cow::Owned(dense_quadratic_eigen(&m, &d, &k)?)
                 }
             };
-            parts.push((e, &b.idx));
+            parts.push((e, &b.bands.idx));
         }
         let total: usize = parts.iter().map(|(e, _)| e.values.len()).sum();
         let mut values = Vec::with_capacity(total);
@@ -139,43 +140,50 @@ impl<'a> EigenSolver<'a> {
         }
         Ok(QuadraticEigen { values, vectors })
     }
-
-    /// A block solved from its dense matrices at `speed` (reduced with a dense fallback, or dense).
-    fn block_solve(&self, method: &Method, speed: f64, idx: &[usize]) -> Result<QuadraticEigen> {
-        let SystemMatrices { m, c, g, k } = self.sys.block_matrices_at(speed, idx);
-        let d = Mat::from_fn(idx.len(), idx.len(), |i, j| c[(i, j)] + speed * g[(i, j)]);
-        match method {
-            Method::Reduced(basis, _) => {
-                let w = self.n_wanted.unwrap_or(0);
-                let r = lowest_quadratic_eigen_detailed(&m, &d, &k, w, basis)?;
-                accept_reduced(r).map_or_else(|| dense_quadratic_eigen(&m, &d, &k), Ok)
-            }
-            _ => dense_quadratic_eigen(&m, &d, &k),
-        }
-    }
 }
 
-impl EigenSolver<'_> {
-    /// A reduced solve from the cached banded block; `None` when the cache does not apply
-    /// or a pair failed to refine (the caller then solves the block from dense matrices).
-    fn cached(
-        &self,
-        cache: &BandCache,
-        speed: f64,
-        basis: &ReducedBasis,
-    ) -> Result<Option<QuadraticEigen>> {
-        let Some(p) = cache.at(self.sys, speed, basis.vectors()) else {
-            return Ok(None);
-        };
-        let w = self.n_wanted.unwrap_or(0);
-        let [pm, pd, pk] = &p.projected;
-        Ok(accept_reduced(lowest_from_projection(
-            &p.system,
-            [pm, pd, pk],
-            w,
-            basis,
-        )?))
+/// The Krylov solution of a block at `speed`, or the dense one when Krylov fails or the
+/// speed's bearing entries leave the cached band.
+fn krylov_or_dense(
+    sys: &RotorSystem,
+    bands: &BlockBands,
+    speed: f64,
+    n_wanted: usize,
+    fallbacks: &AtomicUsize,
+) -> Result<QuadraticEigen> {
+    if let Some(band) = bands.at(sys, speed) {
+        if let Ok(r) = lowest_quadratic_krylov(&band, &KrylovOptions::lowest(n_wanted)) {
+            return Ok(r.eigen);
+        }
     }
+    fallbacks.fetch_add(1, Ordering::Relaxed);
+    let [m, d, k] = bands.dense_at(sys, speed);
+    dense_quadratic_eigen(&m, &d, &k)
+}
+
+/// The eigenpairs of a speed-independent block, solved once at `speed`.
+fn fixed_solve(
+    sys: &RotorSystem,
+    bands: &BlockBands,
+    speed: f64,
+    n_wanted: Option<usize>,
+    large: bool,
+    fallbacks: &AtomicUsize,
+) -> Result<QuadraticEigen> {
+    if large {
+        return krylov_or_dense(sys, bands, speed, n_wanted.unwrap_or(0), fallbacks);
+    }
+    let [m, c, k] = bands.dense_at(sys, speed);
+    let scale = (0..m.nrows())
+        .filter(|&i| m[(i, i)] > 0.0)
+        .map(|i| (k[(i, i)].abs() / m[(i, i)]).sqrt())
+        .fold(1.0, f64::max);
+    let undamped = c.col_iter().all(|col| col.iter().all(|v| *v == 0.0));
+    let e = match undamped.then(|| undamped_symmetric_eigen(&m, &k)) {
+        Some(Some(e)) => e,
+        _ => dense_quadratic_eigen(&m, &c, &k)?,
+    };
+    Ok(lowest_only(e, n_wanted, scale))
 }
 
 /// Margin of extra eigenvalues a fixed block keeps beyond the wanted ones (rigid-body pairs
@@ -200,26 +208,4 @@ fn lowest_only(e: QuadraticEigen, n_wanted: Option<usize>, scale: f64) -> Quadra
             e.vectors[(i, keep[c])]
         }),
     }
-}
-
-/// The refined eigenpairs of a reduced solve, or `None` when a pair failed to refine.
-///
-/// A projected estimate that is nearly real (ζ > 0.9) and does not refine to an oscillating
-/// pair is the shadow of an overdamped (real) eigenvalue of the full problem, which modal
-/// analysis does not report: it is dropped. Any other failure asks for a dense solve.
-fn accept_reduced(r: crate::linalg::reduced::LowestEigen) -> Option<QuadraticEigen> {
-    let keep: Vec<usize> = (0..r.eigen.values.len())
-        .filter(|&j| {
-            let l = r.eigen.values[j];
-            j < r.n_rigid || r.converged[j] || -l.re / l.norm() <= 0.9
-        })
-        .collect();
-    if keep.iter().any(|&j| j >= r.n_rigid && !r.converged[j]) {
-        return None;
-    }
-    let n = r.eigen.vectors.nrows();
-    Some(QuadraticEigen {
-        values: keep.iter().map(|&j| r.eigen.values[j]).collect(),
-        vectors: Mat::from_fn(n, keep.len(), |i, c| r.eigen.vectors[(i, keep[c])]),
-    })
 }

@@ -3,8 +3,10 @@
 pub mod bladed;
 pub mod bladed_build;
 mod dofs;
+mod lazy_dense;
 pub mod nonlinear_build;
 mod system;
 
 pub use dofs::{Dof, DofGroup, DofMap};
+pub use lazy_dense::LazyDense;
 pub use system::{RotorSystem, SystemMatrices};

@@ -3,11 +3,13 @@
 use faer::Mat;
 
 use super::dofs::{Dof, DofMap};
+use super::lazy_dense::LazyDense;
 use crate::elements::bearing::{stamp, BearingCoefficients};
 use crate::elements::disk::{disk_matrices, point_mass_matrix};
 use crate::elements::drive::drive_matrices;
 use crate::elements::shaft::shaft_matrices;
 use crate::error::{Error, Result};
+use crate::linalg::band::BandMatrix;
 use crate::model::{Bearing, Drive, Model};
 
 /// Global matrices at one speed.
@@ -32,18 +34,21 @@ struct BearingStamp {
 }
 
 /// A model assembled once: speed-independent matrices plus bearings evaluated per speed.
-#[derive(Debug, Clone)]
+///
+/// The matrices are stored banded (node-by-node numbering); their dense views are built on
+/// first use only (see [`LazyDense`]).
+#[derive(Debug)]
 pub struct RotorSystem {
     /// The DOF numbering.
     pub dofs: DofMap,
     /// Speed-independent mass (shaft, disks, point masses).
-    pub m0: Mat<f64>,
+    pub m0: LazyDense,
     /// Speed-independent stiffness (shaft, drives).
-    pub k0: Mat<f64>,
+    pub k0: LazyDense,
     /// Speed-independent damping (proportional damping of shaft elements, drives).
-    pub c0: Mat<f64>,
+    pub c0: LazyDense,
     /// Gyroscopic matrix.
-    pub g: Mat<f64>,
+    pub g: LazyDense,
     bearings: Vec<BearingStamp>,
     drives: Vec<Drive>,
 }
@@ -60,10 +65,11 @@ impl RotorSystem {
         if n == 0 {
             return Err(Error::Argument("model has no degrees of freedom".into()));
         }
-        let mut m0 = Mat::<f64>::zeros(n, n);
-        let mut k0 = Mat::<f64>::zeros(n, n);
-        let mut g = Mat::<f64>::zeros(n, n);
-        let mut c0 = Mat::<f64>::zeros(n, n);
+        let w = structure_bandwidth(model, &dofs);
+        let mut m0 = Band(BandMatrix::<f64>::zeros(n, w, w));
+        let mut k0 = Band(BandMatrix::<f64>::zeros(n, w, w));
+        let mut g = Band(BandMatrix::<f64>::zeros(n, w, w));
+        let mut c0 = Band(BandMatrix::<f64>::zeros(n, w, w));
         for e in &model.shaft {
             let em = shaft_matrices(e);
             let idx = dofs.element(e.node, e.node + 1);
@@ -141,10 +147,10 @@ impl RotorSystem {
         }
         Ok(RotorSystem {
             dofs,
-            m0,
-            k0,
-            c0,
-            g,
+            m0: LazyDense::new(m0.0),
+            k0: LazyDense::new(k0.0),
+            c0: LazyDense::new(c0.0),
+            g: LazyDense::new(g.0),
             bearings,
             drives: model.drives.clone(),
         })
@@ -168,7 +174,7 @@ impl RotorSystem {
     /// M, C, G, K at `speed` restricted to the DOFs `idx` (rows and columns in that order),
     /// without forming the global matrices.
     pub fn block_matrices_at(&self, speed: f64, idx: &[usize]) -> SystemMatrices {
-        let sub = |a: &Mat<f64>| Mat::from_fn(idx.len(), idx.len(), |i, j| a[(idx[i], idx[j])]);
+        let sub = |a: &LazyDense| Mat::from_fn(idx.len(), idx.len(), |i, j| a.at(idx[i], idx[j]));
         let (mut m, mut c, mut k) = (sub(&self.m0), sub(&self.c0), sub(&self.k0));
         let mut local = vec![usize::MAX; self.n()];
         for (l, &g) in idx.iter().enumerate() {
@@ -207,8 +213,8 @@ impl RotorSystem {
     /// Diagonals of M and K at `speed`.
     pub fn diagonals_at(&self, speed: f64) -> (Vec<f64>, Vec<f64>) {
         let n = self.n();
-        let mut md: Vec<f64> = (0..n).map(|i| self.m0[(i, i)]).collect();
-        let mut kd: Vec<f64> = (0..n).map(|i| self.k0[(i, i)]).collect();
+        let mut md: Vec<f64> = (0..n).map(|i| self.m0.at(i, i)).collect();
+        let mut kd: Vec<f64> = (0..n).map(|i| self.k0.at(i, i)).collect();
         for s in &self.bearings {
             let bc = BearingCoefficients::of(&s.bearing, speed);
             stamp(&bc.k, s.node, s.link, &mut |i, j, v| {
@@ -227,14 +233,14 @@ impl RotorSystem {
 
     /// Global M, C, G, K at rotor speed `speed` (rad/s).
     pub fn matrices_at(&self, speed: f64) -> SystemMatrices {
-        let mut m = self.m0.clone();
-        let mut c = self.c0.clone();
-        let mut k = self.k0.clone();
+        let mut m = (*self.m0).clone();
+        let mut c = (*self.c0).clone();
+        let mut k = (*self.k0).clone();
         self.add_bearings(speed, &mut m, &mut c, &mut k);
         SystemMatrices {
             m,
             c,
-            g: self.g.clone(),
+            g: (*self.g).clone(),
             k,
         }
     }
@@ -276,7 +282,66 @@ impl RotorSystem {
     pub fn spin_inertia(&self) -> f64 {
         let rz = self.torsion_dofs();
         rz.iter()
-            .map(|&i| rz.iter().map(|&j| self.m0[(i, j)]).sum::<f64>())
+            .map(|&i| rz.iter().map(|&j| self.m0.at(i, j)).sum::<f64>())
             .sum()
     }
+}
+
+impl Clone for RotorSystem {
+    fn clone(&self) -> RotorSystem {
+        RotorSystem {
+            dofs: self.dofs.clone(),
+            m0: self.m0.duplicate(),
+            k0: self.k0.duplicate(),
+            c0: self.c0.duplicate(),
+            g: self.g.duplicate(),
+            bearings: self.bearings.clone(),
+            drives: self.drives.clone(),
+        }
+    }
+}
+
+/// A band matrix indexed like a dense one during assembly (entries must lie in the band).
+struct Band(BandMatrix<f64>);
+
+impl std::ops::Index<(usize, usize)> for Band {
+    type Output = f64;
+    fn index(&self, (i, j): (usize, usize)) -> &f64 {
+        let b = &self.0;
+        assert!(b.in_band(i, j), "assembly: ({i}, {j}) outside the band");
+        &b.data[j * b.ld() + b.ku + i - j]
+    }
+}
+
+impl std::ops::IndexMut<(usize, usize)> for Band {
+    fn index_mut(&mut self, (i, j): (usize, usize)) -> &mut f64 {
+        let b = &mut self.0;
+        assert!(b.in_band(i, j), "assembly: ({i}, {j}) outside the band");
+        let ld = b.ld();
+        &mut b.data[j * ld + b.ku + i - j]
+    }
+}
+
+/// Half-bandwidth of the speed-independent matrices: the widest index distance within one
+/// shaft element or one node (disks, point masses, drives act on single nodes).
+fn structure_bandwidth(model: &Model, dofs: &DofMap) -> usize {
+    let spread = |idx: &[Option<usize>]| {
+        let (lo, hi) = idx
+            .iter()
+            .flatten()
+            .fold((usize::MAX, 0), |(lo, hi), &i| (lo.min(i), hi.max(i)));
+        if lo == usize::MAX {
+            0
+        } else {
+            hi - lo
+        }
+    };
+    let mut w = 0;
+    for e in &model.shaft {
+        w = w.max(spread(&dofs.element(e.node, e.node + 1)));
+    }
+    for node in 0..dofs.n_nodes() {
+        w = w.max(spread(&dofs.node(node)));
+    }
+    w
 }
