@@ -200,7 +200,10 @@ impl KrylovBasis {
     /// Q = their orthonormalization (a partial Schur basis of H), V ← V Q, H ← Qᴴ H Q, and
     /// the coupling row b = row k of H times Q, zeroed when `lock_all` (deflation of pairs
     /// that have converged). Returns the new size.
-    pub(crate) fn restart(&mut self, ritz: &Ritz, keep: &[usize], lock_all: bool) -> usize {
+    ///
+    /// Errors when the kept vectors do not span an invariant subspace of H to 1e-10 (a
+    /// nearly defective cluster): the decomposition would no longer hold.
+    pub(crate) fn restart(&mut self, ritz: &Ritz, keep: &[usize], lock_all: bool) -> Result<usize> {
         let (n, k) = (self.v.nrows(), self.k);
         // Orthonormalize the kept Ritz vectors in order (modified Gram–Schmidt, twice).
         let mut q: Vec<Vec<c64>> = Vec::with_capacity(keep.len());
@@ -227,6 +230,14 @@ impl KrylovBasis {
         let hk = self.h.as_ref().submatrix(0, 0, k, k);
         let hq = hk * &qm;
         let r = qm.adjoint() * &hq;
+        let defect = (&hq - &qm * &r).norm_l2();
+        let hnorm = hk.norm_l2();
+        if defect > 1e-10 * hnorm {
+            return Err(Error::Numerical(format!(
+                "Krylov: kept Ritz vectors are not invariant ({:.1e} relative)",
+                defect / hnorm
+            )));
+        }
         let b: Vec<c64> = (0..p)
             .map(|j| (0..k).map(|i| self.h[(k, i)] * qm[(i, j)]).sum())
             .collect();
@@ -247,7 +258,7 @@ impl KrylovBasis {
             self.h[(p, j)] = if lock_all { c64::new(0.0, 0.0) } else { b[j] };
         }
         self.k = p;
-        p
+        Ok(p)
     }
 
     /// The state vector V y for a Ritz vector y of the current basis.

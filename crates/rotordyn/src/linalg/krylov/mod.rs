@@ -129,6 +129,15 @@ pub fn lowest_quadratic_krylov(sys: &BandSystem, opts: &KrylovOptions) -> Result
         let mut order: Vec<usize> = (0..k).collect();
         order.sort_by(|&a, &b| ritz.theta[b].norm().total_cmp(&ritz.theta[a].norm()));
         let lam = |i: usize| sigma + 1.0 / ritz.theta[i];
+        // Rigid-body pairs are never kept over a restart: a double zero is a Jordan block
+        // whose two Ritz vectors are nearly parallel, so their span is not an invariant
+        // subspace of H to working precision. They reconverge within each expansion.
+        let not_rigid = |set: &[usize]| -> Vec<usize> {
+            set.iter()
+                .copied()
+                .filter(|&i| lam(i).norm() >= rigid_tol)
+                .collect()
+        };
         // Longest converged prefix (nearest σ first) up to the wanted count and its ties.
         let (mut prefix, mut n_osc, mut radius) = (0, 0, 0.0f64);
         for &i in &order {
@@ -169,7 +178,8 @@ pub fn lowest_quadratic_krylov(sys: &BandSystem, opts: &KrylovOptions) -> Result
             }
             // Lock the converged pairs and look again from a fresh vector.
             checked_radius = Some(radius);
-            basis.restart(&ritz, &order[..prefix], true);
+            let locked = not_rigid(&order[..prefix]);
+            basis.restart(&ritz, &locked, true)?;
             if !basis.fresh_residual() {
                 return finish(
                     sys,
@@ -193,7 +203,7 @@ pub fn lowest_quadratic_krylov(sys: &BandSystem, opts: &KrylovOptions) -> Result
             let keep = (prefix + (m - prefix) / 2)
                 .max(target.min(m - 2))
                 .min(m - 2);
-            basis.restart(&ritz, &order[..keep], false);
+            basis.restart(&ritz, &not_rigid(&order[..keep]), false)?;
         }
         restarts += 1;
     }
@@ -274,14 +284,28 @@ fn finish(
             continue;
         }
         let (l2, x2, r2) = sys.refine(l1, &x, 0, &mut work);
-        if r2 >= REFINE_TOLERANCE || (l2 - l0).norm() > 1e-6 * l0.norm() {
+        // The Ritz value θ may be off by cond(θ)·residual (the state matrix is far from
+        // normal in the Euclidean inner product), but the Ritz vector is accurate and its
+        // Rayleigh functional l1 is accurate to its square: polishing must stay at l1.
+        if r2 >= REFINE_TOLERANCE || (l2 - l1).norm() > 1e-6 * l1.norm() {
             return Err(Error::Numerical(format!(
-                "Krylov: pair {l0} failed its residual check ({r2:.1e} after polishing)"
+                "Krylov: pair {l0} failed its residual check ({r2:.1e} after polishing to {l2}; Rayleigh {l1} residual {res:.1e})"
             )));
         }
         osc.push((l2, x2, r2));
     }
     osc.sort_by(|a, b| a.0.norm().total_cmp(&b.0.norm()));
+    // Two Ritz vectors must not have polished onto the same eigenpair.
+    for w in osc.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let overlap: c64 = a.1.iter().zip(&b.1).map(|(p, q)| p.conj() * q).sum();
+        if (a.0 - b.0).norm() <= 1e-10 * a.0.norm() && overlap.norm() > 1.0 - 1e-6 {
+            return Err(Error::Numerical(format!(
+                "Krylov: two Ritz pairs converged to the same eigenpair {}",
+                a.0
+            )));
+        }
+    }
     let n_rigid = rigid.len();
     let all: Vec<(c64, Vec<c64>, f64)> = rigid.into_iter().chain(osc).collect();
     let vectors = Mat::from_fn(n, all.len(), |i, j| all[j].1[i]);

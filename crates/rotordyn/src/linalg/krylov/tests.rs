@@ -158,3 +158,30 @@ fn a_widely_spread_spectrum_gives_the_modes_or_an_error() {
         }
     }
 }
+
+#[test]
+fn free_torsion_and_axial_blocks_match_dense() {
+    // Rigid spin and rigid axial motion (no drive, no axial bearing) beside stiff flexible
+    // modes: the Ritz values are ill-conditioned in the state's Euclidean inner product,
+    // the polished pairs are not.
+    let sys = RotorSystem::assemble(&examples::friswell_5_9_1(60)).unwrap();
+    for g in [
+        crate::assembly::DofGroup::Torsion,
+        crate::assembly::DofGroup::Axial,
+    ] {
+        let idx = sys.dofs.group_indices(g);
+        let sub = |a: &Mat<f64>| crate::linalg::eig::submatrix(a, &idx);
+        let (m, d, k) = problem(&sys, 0.0);
+        let (m, d, k) = (sub(&m), sub(&d), sub(&k));
+        let band = BandSystem::from_dense(&m, &d, &k).unwrap();
+        let out = lowest_quadratic_krylov(&band, &KrylovOptions::lowest(12)).unwrap();
+        let (dense, rigid) = dense_oscillating(&m, &d, &k);
+        assert_eq!(out.n_rigid, rigid);
+        let osc = &out.eigen.values[out.n_rigid..];
+        assert!(osc.len() >= 12);
+        for (a, b) in osc.iter().zip(&dense) {
+            // As in `compare`.
+            assert!((a - b).norm() < 1e-9 * b.norm(), "{g:?}: {a} vs {b}");
+        }
+    }
+}
