@@ -9,6 +9,7 @@ pub mod campbell;
 pub mod coleman;
 pub mod floquet;
 pub mod modal;
+mod reduced_cache;
 pub mod signal;
 pub mod solver;
 pub mod stability;

@@ -13,14 +13,25 @@ use crate::linalg::eig::{dense_quadratic_eigen, undamped_symmetric_eigen, Quadra
 use crate::linalg::krylov::{lowest_quadratic_krylov, KrylovOptions};
 
 use super::band_cache::{band_blocks, BlockBands};
+use super::reduced_cache::BandCache;
+use crate::linalg::reduced::{
+    default_basis_size, lowest_from_projection, lowest_quadratic_eigen_detailed, ReducedBasis,
+};
 
 /// Blocks with more DOFs than this use the Krylov solver when only some modes are wanted
 /// (crossover measured on uniform shafts and the ROSS compressor: docs/benchmarks.md).
 pub const DENSE_LIMIT: usize = 120;
 
+/// Speed sweeps over blocks up to this size use the reduced basis of the lowest undamped
+/// modes (built once, O(n³), then a few banded refinements per speed), cheaper per speed
+/// than a Krylov solve; larger blocks use Krylov at every speed (linear in n).
+pub const REDUCED_LIMIT: usize = 1200;
+
 enum Method {
     Dense,
     Krylov,
+    /// Reduced basis for a sweep, with its banded cache.
+    Reduced(ReducedBasis, Option<Box<BandCache>>),
     /// Nothing in the block depends on speed: solved once.
     Fixed(QuadraticEigen),
 }
@@ -84,6 +95,12 @@ impl<'a> EigenSolver<'a> {
                     };
                 let method = if speeds.len() > 1 && bands.is_constant(sys, lo, hi) {
                     Method::Fixed(fixed_solve(sys, &bands, lo, n_wanted, large, &fallbacks)?)
+                } else if large
+                    && strategy == Strategy::Auto
+                    && speeds.len() > 1
+                    && bands.len() <= REDUCED_LIMIT
+                {
+                    reduced_method(sys, &bands.idx, speeds, n_wanted.unwrap_or(0))?
                 } else if large {
                     Method::Krylov
                 } else {
@@ -123,6 +140,14 @@ impl<'a> EigenSolver<'a> {
                     let [m, d, k] = b.bands.dense_at(self.sys, speed);
                     std::borrow::Cow::Owned(dense_quadratic_eigen(&m, &d, &k)?)
                 }
+                Method::Reduced(basis, cache) => std::borrow::Cow::Owned(reduced_solve(
+                    self.sys,
+                    &b.bands,
+                    basis,
+                    cache.as_deref(),
+                    speed,
+                    self.n_wanted.unwrap_or(0),
+                )?),
             };
             parts.push((e, &b.bands.idx));
         }
@@ -208,4 +233,67 @@ fn lowest_only(e: QuadraticEigen, n_wanted: Option<usize>, scale: f64) -> Quadra
             e.vectors[(i, keep[c])]
         }),
     }
+}
+
+/// The reduced-basis method of a sweep over the block `idx` (issue 2's path): the lowest
+/// undamped modes at both ends of the range, projections cached on the band.
+fn reduced_method(sys: &RotorSystem, idx: &[usize], speeds: &[f64], w: usize) -> Result<Method> {
+    let lo = speeds.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = speeds.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let (a, b) = (
+        sys.block_matrices_at(lo, idx),
+        sys.block_matrices_at(hi, idx),
+    );
+    let size = default_basis_size(w, idx.len());
+    let (ks, size) = if a.k != b.k {
+        (vec![a.k, b.k], size.div_ceil(2))
+    } else {
+        (vec![a.k], size)
+    };
+    let basis = ReducedBasis::new(&a.m, &ks, size)?;
+    let cache = BandCache::new(sys, idx, &basis, speeds).map(Box::new);
+    Ok(Method::Reduced(basis, cache))
+}
+
+/// A reduced solve of a block at `speed` (cached band if it applies), dense on failure.
+fn reduced_solve(
+    sys: &RotorSystem,
+    bands: &BlockBands,
+    basis: &ReducedBasis,
+    cache: Option<&BandCache>,
+    speed: f64,
+    w: usize,
+) -> Result<QuadraticEigen> {
+    if let Some(p) = cache.and_then(|c| c.at(sys, speed, basis.vectors())) {
+        let [pm, pd, pk] = &p.projected;
+        if let Some(e) = accept_reduced(lowest_from_projection(&p.system, [pm, pd, pk], w, basis)?)
+        {
+            return Ok(e);
+        }
+    }
+    let [m, d, k] = bands.dense_at(sys, speed);
+    let r = lowest_quadratic_eigen_detailed(&m, &d, &k, w, basis)?;
+    accept_reduced(r).map_or_else(|| dense_quadratic_eigen(&m, &d, &k), Ok)
+}
+
+/// The refined eigenpairs of a reduced solve, or `None` when a pair failed to refine.
+///
+/// A projected estimate that is nearly real (ζ > 0.9) and does not refine to an oscillating
+/// pair is the shadow of an overdamped (real) eigenvalue of the full problem, which modal
+/// analysis does not report: it is dropped. Any other failure asks for a dense solve.
+fn accept_reduced(r: crate::linalg::reduced::LowestEigen) -> Option<QuadraticEigen> {
+    let keep: Vec<usize> = (0..r.eigen.values.len())
+        .filter(|&j| {
+            let l = r.eigen.values[j];
+            j < r.n_rigid || r.converged[j] || -l.re / l.norm() <= 0.9
+        })
+        .collect();
+    if keep.iter().any(|&j| j >= r.n_rigid && !r.converged[j]) {
+        return None;
+    }
+    let n = r.eigen.vectors.nrows();
+    Some(QuadraticEigen {
+        values: keep.iter().map(|&j| r.eigen.values[j]).collect(),
+        vectors: Mat::from_fn(n, keep.len(), |i, c| r.eigen.vectors[(i, keep[c])]),
+    })
 }
