@@ -10,6 +10,7 @@ pub mod coleman;
 pub mod floquet;
 pub mod hb;
 pub mod modal;
+mod reduced_cache;
 pub mod signal;
 pub mod solver;
 pub mod stability;

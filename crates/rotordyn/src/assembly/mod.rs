@@ -3,10 +3,12 @@
 pub mod bladed;
 pub mod bladed_build;
 mod dofs;
+mod lazy_dense;
 pub mod nonlinear_build;
 mod rotor;
 mod system;
 
 pub use dofs::{Dof, DofGroup, DofMap};
+pub use lazy_dense::LazyDense;
 pub use rotor::{Channel, Rotor, RotorSummary};
 pub use system::{RotorSystem, SystemMatrices};
