@@ -302,7 +302,6 @@ fn unknown_keys() {
             "lenght",
         ),
         ("tag = \"d1\"", "tag = \"d1\"\nIz = 1.0", "Iz"),
-        ("tag = \"left\"", "tag = \"left\"\nkzz = 1.0", "kzz"),
         ("cxx = 100.0", "cxx = 100.0\nczz = 1.0", "czz"),
         ("nu = 0.33", "nu = 0.33\nalpha = 1", "alpha"),
     ] {
@@ -661,17 +660,8 @@ fn ross_shaft_values() {
 }
 
 #[test]
-fn ross_axial_force() {
-    bad(
-        ROSS,
-        "n = 0\naxial_force = 0",
-        "n = 0\naxial_force = 100",
-        &[
-            "[ShaftElement_Shaft Element 0]",
-            "axial_force = 100",
-            "not supported",
-        ],
-    );
+fn ross_torque_is_refused() {
+    // Axial force is supported (stress stiffening, tests/ross_parity.rs); torque is not yet.
     bad(
         ROSS,
         "n = 1\naxial_force = 0\ntorque = 0",

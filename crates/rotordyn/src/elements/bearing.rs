@@ -155,6 +155,10 @@ impl Coefficient {
 
 /// Piecewise-linear interpolation, held at the end values beyond the ends.
 pub fn interp_linear(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    // Validation makes the lengths equal for models read from files; a model built in Rust
+    // with a shorter table is read over the common length rather than out of bounds.
+    let n = xs.len().min(ys.len());
+    let (xs, ys) = (&xs[..n], &ys[..n]);
     match xs.len() {
         0 => 0.0,
         1 => ys[0],

@@ -89,6 +89,7 @@ fn cross_coupled(mut model: Model) -> Model {
             k: [C(1.0e6 + 2e5 * i as f64), C(3.0e5), C(-4.0e5), C(1.4e6)],
             c: [C(800.0), C(50.0), C(70.0), C(1200.0)],
             m: [C(0.0), C(0.0), C(0.0), C(0.0)],
+            axial: [C(0.0), C(0.0)],
             tag: format!("bearing {i}"),
         })
         .collect();
