@@ -19,6 +19,7 @@ macro_rules! outln {
 
 mod cmd_blade;
 mod cmd_bladed;
+mod cmd_hb;
 mod cmd_stability;
 mod cmd_static;
 mod cmd_transient;
@@ -113,6 +114,9 @@ enum Command {
     /// Time integration at constant speed or over a run-up: orbits, spectra, Poincaré,
     /// waterfall and tracked 1× response.
     Transient(cmd_transient::TransientArgs),
+    /// Periodic responses by harmonic balance over a speed range, through folds, with
+    /// Floquet stability and bifurcations (finite-element rotors with nonlinear elements).
+    Hb(cmd_hb::HbArgs),
     #[command(flatten)]
     Forced(cmd_unbalance::Forced),
     /// Undamped critical speed map: critical speeds against bearing stiffness.
@@ -153,6 +157,7 @@ fn main() -> ExitCode {
         Command::Static(args) => cmd_static::run(&args),
         Command::Stability(args) => cmd_stability::run(&args),
         Command::Transient(args) => cmd_transient::run(&args),
+        Command::Hb(args) => cmd_hb::run(&args),
         Command::Forced(c) => c.run(),
         Command::Ucs {
             model,

@@ -465,3 +465,209 @@ mod fe {
         assert!(d < 1e-9 * direct.orbits[1].radius_max_m);
     }
 }
+
+mod jeffcott {
+    use super::*;
+    use rotordyn::analysis::hb::{FeExcitation, FeHb, HbForce};
+    use rotordyn::assembly::nonlinear_build::build_nonlinear;
+    use rotordyn::assembly::{Dof, RotorSystem};
+    use rotordyn::model::Model;
+
+    const DUFFING: &str = r#"
+[[point_mass]]
+node = 0
+mass = 1.0
+[[bearing]]
+node = 0
+kxx = 1.0
+cxx = 0.05
+[[cubic_spring]]
+node = 0
+direction = "x"
+k3 = 0.1
+"#;
+
+    #[test]
+    fn jeffcott_rotor_with_a_cubic_spring_is_the_duffing_oscillator() {
+        let model = Model::from_toml_str(DUFFING, "duffing.toml").unwrap();
+        let sys = RotorSystem::assemble(&model).unwrap();
+        // One node moving in x and y.
+        assert_eq!(sys.n(), 2);
+        assert!(sys.dofs.get(0, Dof::X).is_some() && sys.dofs.get(0, Dof::Rx).is_none());
+        let modes = rotordyn::analysis::modal(&sys, 0.0, &Default::default()).unwrap();
+        for m in &modes.modes {
+            assert!((m.natural_frequency_rad_s - 1.0).abs() < 1e-12);
+        }
+        let nl = build_nonlinear(&model, &sys).unwrap();
+        assert_eq!(nl.len(), 1);
+        let exc = FeExcitation {
+            forces: vec![HbForce {
+                node: 0,
+                dof: Dof::X,
+                amplitude: P,
+                order: 1.0,
+                phase_deg: 0.0,
+            }],
+            ..Default::default()
+        };
+        let fe = FeHb::new(&sys, nl, &exc, &[]).unwrap();
+        let cont = ContinuationOptions {
+            from: 0.5,
+            to: 1.6,
+            points: 30,
+            ..Default::default()
+        };
+        let a = hb::continue_speed(&fe, &opts(5), &cont).unwrap();
+        let b = hb::continue_speed(&duffing(), &opts(5), &cont).unwrap();
+        assert_eq!(a.bifurcations.len(), 2);
+        for (x, y) in a.bifurcations.iter().zip(&b.bifurcations) {
+            assert_eq!(x.kind, y.kind);
+            assert!((x.parameter - y.parameter).abs() < 1e-10);
+        }
+        let peak = |br: &Branch| {
+            br.points
+                .iter()
+                .map(|p| p.orbits.first().map_or(0.0, |o| o.radius_max_m))
+                .fold(0.0, f64::max)
+        };
+        assert!(peak(&a) > 2.8, "{}", peak(&a));
+    }
+
+    #[test]
+    fn cubic_spring_tables_and_errors() {
+        let text = format!(
+            "{DUFFING}\n[[point_mass]]\nnode = 1\nmass = 0.05\n[[bearing]]\nnode = 0\nlink = 1\nkxx = 0.0453\n\
+             [[cubic_spring]]\nnode = 0\nlink = 1\ndirection = \"radial\"\nk1 = 1.0\nk2 = 2.0\nk3 = 3.0\ntag = \"coupling\"\n\
+             [[cubic_spring]]\nnode = 1\nk3 = 5.0\n"
+        );
+        let model = Model::from_toml_str(&text, "two.toml").unwrap();
+        let sys = RotorSystem::assemble(&model).unwrap();
+        let nl = build_nonlinear(&model, &sys).unwrap();
+        // x only; radial between the nodes (4 DOFs); "xy" by default: one per axis.
+        let n: Vec<usize> = nl.iter().map(|e| e.dofs().len()).collect();
+        assert_eq!(n, [1, 4, 1, 1]);
+        assert_eq!(nl[1].label(), "coupling (node 0–1)");
+        for (bad, needle) in [
+            (
+                "[[cubic_spring]]\nnode = 0\n",
+                "give at least one coefficient",
+            ),
+            (
+                "[[cubic_spring]]\nnode = 0\nk3 = 1.0\ndirection = \"z\"\n",
+                "direction",
+            ),
+            (
+                "[[cubic_spring]]\nnode = 0\nlink = 0\nk3 = 1.0\n",
+                "must differ",
+            ),
+        ] {
+            let e = Model::from_toml_str(&format!("{DUFFING}\n{bad}"), "bad.toml")
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(needle), "{e}");
+        }
+        // A node without lateral DOFs.
+        let m = Model::from_toml_str(
+            &format!("{DUFFING}\n[[cubic_spring]]\nnode = 7\nk3 = 1.0\n"),
+            "far.toml",
+        )
+        .unwrap();
+        let s = RotorSystem::assemble(&m).unwrap();
+        let e = build_nonlinear(&m, &s).unwrap_err().to_string();
+        assert!(e.contains("lateral DOFs"), "{e}");
+        // A model with neither shaft nor a mass at node 0.
+        let e = Model::from_toml_str("[[point_mass]]\nnode = 1\nmass = 1.0\n", "e.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("Jeffcott"), "{e}");
+    }
+}
+
+/// A Duffing oscillator pulled off centre by a constant force: its response modulates the
+/// stiffness at Ω, so near Ω ≈ 2ω_eff the period-1 orbit loses stability by period doubling.
+fn offset_duffing() -> DenseSystem {
+    DenseSystem::oscillator(1.0, 0.05, 1.0)
+        .with_element(Box::new(CubicSpring::new(
+            "cubic",
+            CubicLaw::Axis,
+            &[0],
+            CubicSpringParams {
+                k1: 0.0,
+                k2: 0.0,
+                k3: 1.0,
+            },
+        )))
+        .with_force(0, 0.5, 0.0, 0.0, 0)
+        .with_force(0, 2.0, 1.0, 0.0, 0)
+}
+
+#[test]
+fn period_doubling_is_a_branch_point_of_the_period_two_formulation() {
+    let sys = offset_duffing();
+    // From above, where the response is small and unique, down towards the resonance.
+    let cont = ContinuationOptions {
+        from: 3.5,
+        to: 1.9,
+        points: 40,
+        ..Default::default()
+    };
+    let b1 = hb::continue_speed(&sys, &opts(6), &cont).unwrap();
+    let pd: Vec<_> = b1
+        .bifurcations
+        .iter()
+        .filter(|f| f.kind == BifurcationKind::PeriodDoubling)
+        .collect();
+    eprintln!(
+        "ν = 1: {:?}",
+        b1.bifurcations
+            .iter()
+            .map(|f| (f.kind, f.parameter, f.multiplier_re, f.multiplier_im))
+            .collect::<Vec<_>>()
+    );
+    assert!(!pd.is_empty(), "{:?}", b1.bifurcations);
+    for f in &pd {
+        assert!(f.located);
+        // |μ| = 1 at the located point; the real negative multiplier's Hill representative
+        // (σ ± iω/2) leaves a small angle from truncation.
+        let m = f.multiplier_re.hypot(f.multiplier_im);
+        assert!(
+            (m - 1.0).abs() < 1e-6 && f.multiplier_re < 0.0 && f.multiplier_im.abs() < 1e-3,
+            "{} {}",
+            f.multiplier_re,
+            f.multiplier_im
+        );
+    }
+    // The same orbits with base frequency Ω/2: harmonics 2, 4, …, 12 of Ω/2 are those of the
+    // ν = 1 solution; at a period doubling the odd ones branch off (a pitchfork).
+    let b2 = hb::continue_speed(
+        &sys,
+        &HbOptions {
+            subharmonic: 2,
+            stability: false,
+            ..opts(12)
+        },
+        &cont,
+    )
+    .unwrap();
+    let bp: Vec<f64> = b2
+        .bifurcations
+        .iter()
+        .filter(|f| f.kind == BifurcationKind::BranchPoint)
+        .map(|f| f.parameter)
+        .collect();
+    eprintln!("ν = 2: branch points {bp:?}");
+    assert_eq!(bp.len(), pd.len());
+    for (f, w) in pd.iter().zip(&bp) {
+        assert!((f.parameter - w).abs() < 1e-5 * w, "{} vs {w}", f.parameter);
+    }
+    // The ν = 2 branch is the ν = 1 branch: no odd harmonic of Ω/2 on it.
+    for p in &b2.points {
+        let odd: f64 = (0..6)
+            .map(|j| {
+                let k = 2 * j + 1;
+                p.coefficients[2 * k - 1].abs() + p.coefficients[2 * k].abs()
+            })
+            .sum();
+        assert!(odd < 1e-10, "{odd}");
+    }
+}

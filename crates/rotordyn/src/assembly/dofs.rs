@@ -69,6 +69,8 @@ impl DofMap {
     /// Numbers the DOFs of a (validated) model; support nodes follow the shaft node they connect to.
     pub fn new(model: &Model) -> DofMap {
         let ns = model.n_shaft_nodes();
+        // A Jeffcott rotor's node moves in x and y only, like a support node.
+        let jeffcott = model.is_jeffcott();
         let supports = model.support_nodes();
         let max_node = supports.iter().copied().max().map_or(ns, |m| m + 1).max(ns);
         // Anchor each support node to the lowest shaft node reachable through bearings.
@@ -89,7 +91,7 @@ impl DofMap {
         let mut n = 0;
         for &node in &order {
             for d in Dof::ALL {
-                let on = if node < ns {
+                let on = if node < ns && !jeffcott {
                     match d.group() {
                         DofGroup::Lateral => model.dofs.lateral,
                         DofGroup::Torsion => model.dofs.torsion,

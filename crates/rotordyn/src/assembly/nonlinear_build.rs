@@ -5,15 +5,63 @@ use super::{Dof, RotorSystem};
 use crate::elements::ball_bearing::BallBearing;
 use crate::elements::blade::Direction;
 use crate::elements::blade_rub::{BladeRub, BladeTip};
+use crate::elements::cubic_spring::{CubicLaw, CubicSpring};
 use crate::elements::nonlinear::NonlinearElement;
 use crate::elements::rub::Rub;
 use crate::elements::sfd::Sfd;
 use crate::error::{Error, Result};
-use crate::model::nonlinear::{BladeRubSpec, CasingGap};
+use crate::model::nonlinear::{BladeRubSpec, CasingGap, CubicSpringSpec, SpringDirection};
 use crate::model::Model;
 
-/// The SFDs, rubs and ball bearings of `model` on the finite-element system `sys`
-/// (blade rubs need a bladed system: [`build_blade_rubs`]).
+/// The elements of a cubic spring whose node and link have x, y coordinates `a`, `b`.
+fn cubic_springs(
+    c: &CubicSpringSpec,
+    a: [usize; 2],
+    b: Option<[usize; 2]>,
+    out: &mut Vec<Box<dyn NonlinearElement>>,
+) {
+    let label = match c.link {
+        Some(l) => format!("{} (node {}–{l})", c.tag, c.node),
+        None => format!("{} (node {})", c.tag, c.node),
+    };
+    let axis = |i: usize| -> Vec<usize> { std::iter::once(a[i]).chain(b.map(|b| b[i])).collect() };
+    match c.direction {
+        SpringDirection::Radial => {
+            let d: Vec<usize> = a.iter().chain(b.iter().flatten()).copied().collect();
+            out.push(Box::new(CubicSpring::new(
+                &label,
+                CubicLaw::Radial,
+                &d,
+                c.params,
+            )));
+        }
+        SpringDirection::X => out.push(Box::new(CubicSpring::new(
+            &label,
+            CubicLaw::Axis,
+            &axis(0),
+            c.params,
+        ))),
+        SpringDirection::Y => out.push(Box::new(CubicSpring::new(
+            &label,
+            CubicLaw::Axis,
+            &axis(1),
+            c.params,
+        ))),
+        SpringDirection::Xy => {
+            for (i, name) in ["x", "y"].iter().enumerate() {
+                out.push(Box::new(CubicSpring::new(
+                    &format!("{label} {name}"),
+                    CubicLaw::Axis,
+                    &axis(i),
+                    c.params,
+                )));
+            }
+        }
+    }
+}
+
+/// The cubic springs, SFDs, rubs and ball bearings of `model` on the finite-element system
+/// `sys` (blade rubs need a bladed system: [`build_blade_rubs`]).
 pub fn build_nonlinear(model: &Model, sys: &RotorSystem) -> Result<Vec<Box<dyn NonlinearElement>>> {
     let d = &sys.dofs;
     let ns = d.n_shaft_nodes();
@@ -38,6 +86,23 @@ pub fn build_nonlinear(model: &Model, sys: &RotorSystem) -> Result<Vec<Box<dyn N
     };
     let nl = &model.nonlinear;
     let mut out: Vec<Box<dyn NonlinearElement>> = Vec::new();
+    // A cubic spring may also sit on a support node (any node with x, y).
+    let planar = |loc: &str, field: &str, node: usize| -> Result<[usize; 2]> {
+        match (d.get(node, Dof::X), d.get(node, Dof::Y)) {
+            (Some(x), Some(y)) => Ok([x, y]),
+            _ => Err(Error::invalid(
+                loc,
+                field,
+                node,
+                "must be a node with lateral DOFs x, y (a shaft node, or a support node)",
+            )),
+        }
+    };
+    for c in &nl.cubic_spring {
+        let a = planar(&c.location, "node", c.node)?;
+        let b = c.link.map(|l| planar(&c.location, "link", l)).transpose()?;
+        cubic_springs(c, a, b, &mut out);
+    }
     for s in &nl.sfd {
         let xy = lateral(&s.location, s.node)?;
         let tilt = if s.params.l1 != 0.0 {
@@ -190,14 +255,22 @@ fn lumped_station(loc: &str, node: usize) -> Result<([usize; 2], Option<usize>)>
     }
 }
 
-/// Every nonlinear element of a lumped model (SFDs, rubs, ball bearings on its stations, and
-/// the blade rubs) on its bladed system `sys` (built by `BladedSystem::from_lumped`).
+/// Every nonlinear element of a lumped model (cubic springs, SFDs, rubs, ball bearings on its
+/// stations, and the blade rubs) on its bladed system `sys` (built by `BladedSystem::from_lumped`).
 pub fn build_lumped_nonlinear(
     model: &Model,
     sys: &BladedSystem,
 ) -> Result<Vec<Box<dyn NonlinearElement>>> {
     let nl = &model.nonlinear;
     let mut out: Vec<Box<dyn NonlinearElement>> = Vec::new();
+    for c in &nl.cubic_spring {
+        let (a, _) = lumped_station(&c.location, c.node)?;
+        let b = match c.link {
+            Some(l) => Some(lumped_station(&c.location, l)?.0),
+            None => None,
+        };
+        cubic_springs(c, a, b, &mut out);
+    }
     for s in &nl.sfd {
         let (xy, _) = lumped_station(&s.location, s.node)?;
         if s.params.l1 != 0.0 {

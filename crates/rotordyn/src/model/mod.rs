@@ -297,8 +297,18 @@ impl Model {
         Ok(model)
     }
 
-    /// Number of shaft nodes (one more than the last shaft element's left node).
+    /// True for a Jeffcott rotor: no shaft elements and no lumped model, one node 0 moving
+    /// in x and y only (its disks and point masses give mass, no rotary inertia).
+    pub fn is_jeffcott(&self) -> bool {
+        self.shaft.is_empty() && self.lumped.is_none()
+    }
+
+    /// Number of shaft nodes (one more than the last shaft element's left node; 1 for a
+    /// Jeffcott rotor).
     pub fn n_shaft_nodes(&self) -> usize {
+        if self.is_jeffcott() {
+            return 1;
+        }
         self.shaft.iter().map(|e| e.node + 2).max().unwrap_or(0)
     }
 

@@ -35,6 +35,8 @@ struct File {
     blades: Vec<super::blades::BladeSetIn>,
     lumped: Option<super::lumped::LumpedIn>,
     #[serde(default)]
+    cubic_spring: Vec<super::nonlinear::CubicSpringIn>,
+    #[serde(default)]
     sfd: Vec<super::nonlinear::SfdIn>,
     #[serde(default)]
     rub: Vec<super::nonlinear::RubIn>,
@@ -564,6 +566,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         blades: super::blades::parse_sets(&f.blades, origin)?,
         nonlinear: super::nonlinear::parse(
             &super::nonlinear::NonlinearIn {
+                cubic_spring: f.cubic_spring,
                 sfd: f.sfd,
                 rub: f.rub,
                 ball_bearing: f.ball_bearing,

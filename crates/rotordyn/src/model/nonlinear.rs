@@ -10,6 +10,7 @@ use super::validate::{finite, non_negative, positive};
 use crate::elements::ball_bearing::BallBearingParams;
 use crate::elements::blade_rub::BladeRubParams;
 use crate::elements::contact::{Penalty, DEFAULT_DAMPING_DEPTH};
+use crate::elements::cubic_spring::CubicSpringParams;
 use crate::elements::rub::{Friction, RubParams, DEFAULT_V_EPS};
 use crate::elements::sfd::{Film, SfdParams, DEFAULT_EPS_MAX};
 use crate::error::{Error, Result};
@@ -97,9 +98,24 @@ pub struct BladeRubIn {
     tag: Option<String>,
 }
 
+/// A `[[cubic_spring]]` table (polynomial stiffness to ground or to another node).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CubicSpringIn {
+    node: i64,
+    link: Option<i64>,
+    direction: Option<String>,
+    k1: Option<f64>,
+    k2: Option<f64>,
+    k3: Option<f64>,
+    tag: Option<String>,
+}
+
 /// The nonlinear tables of a native model file, gathered.
 #[derive(Debug, Clone, Default)]
 pub struct NonlinearIn {
+    /// `[[cubic_spring]]` tables.
+    pub cubic_spring: Vec<CubicSpringIn>,
     /// `[[sfd]]` tables.
     pub sfd: Vec<SfdIn>,
     /// `[[rub]]` tables.
@@ -180,9 +196,43 @@ pub struct BladeRubSpec {
     pub params: BladeRubParams,
 }
 
+/// Directions a cubic spring acts in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SpringDirection {
+    /// Along x only.
+    X,
+    /// Along y only.
+    Y,
+    /// Along x and along y, each axis on its own (same coefficients).
+    Xy,
+    /// Isotropic in the x–y plane: the force along the radial displacement.
+    Radial,
+}
+
+/// A validated polynomial spring between a node and ground (or a `link` node).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CubicSpringSpec {
+    /// Node index.
+    pub node: usize,
+    /// Other node (`None`: ground).
+    pub link: Option<usize>,
+    /// Label.
+    pub tag: String,
+    /// Where it was defined.
+    #[serde(skip)]
+    pub location: String,
+    /// Directions.
+    pub direction: SpringDirection,
+    /// Coefficients.
+    pub params: CubicSpringParams,
+}
+
 /// The validated nonlinear elements of a model.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct NonlinearSpecs {
+    /// Polynomial (cubic) springs.
+    pub cubic_spring: Vec<CubicSpringSpec>,
     /// Squeeze-film dampers.
     pub sfd: Vec<SfdSpec>,
     /// Rotor–stator rubs.
@@ -197,6 +247,7 @@ impl NonlinearSpecs {
     /// True when the model has no nonlinear element.
     pub fn is_empty(&self) -> bool {
         self.sfd.is_empty()
+            && self.cubic_spring.is_empty()
             && self.rub.is_empty()
             && self.ball_bearing.is_empty()
             && self.blade_rub.is_empty()
@@ -422,6 +473,56 @@ fn blade_rub(b: &BladeRubIn, loc: &str) -> Result<BladeRubSpec> {
     })
 }
 
+fn cubic_spring(c: &CubicSpringIn, loc: &str) -> Result<CubicSpringSpec> {
+    let direction = match c.direction.as_deref() {
+        None | Some("xy") => SpringDirection::Xy,
+        Some("x") => SpringDirection::X,
+        Some("y") => SpringDirection::Y,
+        Some("radial") => SpringDirection::Radial,
+        Some(o) => {
+            return Err(Error::invalid(
+                loc,
+                "direction",
+                format!("'{o}'"),
+                "must be \"x\", \"y\", \"xy\" (each axis on its own) or \"radial\" (isotropic)",
+            ))
+        }
+    };
+    let params = CubicSpringParams {
+        k1: opt_finite(loc, "k1", c.k1)?,
+        k2: opt_finite(loc, "k2", c.k2)?,
+        k3: opt_finite(loc, "k3", c.k3)?,
+    };
+    if params.k1 == 0.0 && params.k2 == 0.0 && params.k3 == 0.0 {
+        return Err(Error::invalid(
+            loc,
+            "k1, k2, k3",
+            "all 0",
+            "give at least one coefficient",
+        ));
+    }
+    let node = node(loc, c.node)?;
+    let link = match c.link {
+        None => None,
+        Some(l) => {
+            let l = usize::try_from(l)
+                .map_err(|_| Error::invalid(loc, "link", l, "must be a node number ≥ 0"))?;
+            if l == node {
+                return Err(Error::invalid(loc, "link", l, "must differ from node"));
+            }
+            Some(l)
+        }
+    };
+    Ok(CubicSpringSpec {
+        node,
+        link,
+        tag: c.tag.clone().unwrap_or_else(|| loc_tag(loc)),
+        location: loc.to_string(),
+        direction,
+        params,
+    })
+}
+
 /// The element part of a location, e.g. `sfd 0` from `rotor.toml: sfd 0`.
 fn loc_tag(loc: &str) -> String {
     loc.rsplit(": ").next().unwrap_or(loc).to_string()
@@ -431,6 +532,12 @@ fn loc_tag(loc: &str) -> String {
 pub fn parse(n: &NonlinearIn, origin: &str) -> Result<NonlinearSpecs> {
     let at = |what: &str, i: usize| format!("{origin}: {what} {i}");
     Ok(NonlinearSpecs {
+        cubic_spring: n
+            .cubic_spring
+            .iter()
+            .enumerate()
+            .map(|(i, c)| cubic_spring(c, &at("cubic_spring", i)))
+            .collect::<Result<_>>()?,
         sfd: n
             .sfd
             .iter()

@@ -137,12 +137,37 @@ impl Model {
             }
         }
         if self.shaft.is_empty() {
-            return Err(Error::invalid(
-                origin,
-                "shaft",
-                "[]",
-                "a model needs at least one shaft element",
-            ));
+            // A Jeffcott rotor: node 0 alone, moving in x and y.
+            if !self
+                .disks
+                .iter()
+                .map(|d| d.node)
+                .chain(self.point_masses.iter().map(|p| p.node))
+                .any(|n| n == 0)
+            {
+                return Err(Error::invalid(
+                    origin,
+                    "shaft",
+                    "[]",
+                    "a model needs shaft elements, or a disk or point mass at node 0 (a Jeffcott rotor)",
+                ));
+            }
+            if !self.dofs.lateral {
+                return Err(Error::invalid(
+                    format!("{origin}: dofs"),
+                    "lateral",
+                    false,
+                    "a Jeffcott rotor (no shaft elements) moves in x and y: keep lateral = true",
+                ));
+            }
+            if !self.blades.is_empty() {
+                return Err(Error::invalid(
+                    origin,
+                    "blades",
+                    format!("{} rows", self.blades.len()),
+                    "blade rows need a shaft (a Jeffcott rotor has none)",
+                ));
+            }
         }
         if !(self.dofs.lateral || self.dofs.torsion || self.dofs.axial) {
             return Err(Error::invalid(

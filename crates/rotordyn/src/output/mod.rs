@@ -3,6 +3,7 @@
 pub mod bladed_plots;
 pub mod csv_out;
 pub mod forced;
+pub mod hb_out;
 pub mod plots;
 pub mod run_up_out;
 pub mod svg;

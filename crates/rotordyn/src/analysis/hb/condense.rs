@@ -12,7 +12,6 @@
 //! One banded complex LU per harmonic and n_nl + 1 solves give Λ_k and p_k; the factors
 //! are kept to recover the whole response.
 
-use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 
 use super::system::{HbSystem, LinearMatrices};
@@ -70,6 +69,52 @@ fn fill(lin: &LinearMatrices, w: f64, coords: &[usize], kappa: &[f64], z: &mut B
     }
     for (&c, &k) in coords.iter().zip(kappa) {
         z.add(c, c, c64::new(k, 0.0));
+    }
+}
+
+/// The inverse of a small complex matrix by Gauss–Jordan elimination with partial pivoting;
+/// `None` when it is singular or the result is not finite.
+fn invert(a: &Mat<c64>) -> Option<Mat<c64>> {
+    let n = a.nrows();
+    let mut m: Vec<c64> = (0..n * n).map(|k| a[(k / n, k % n)]).collect();
+    let mut inv: Vec<c64> = (0..n * n)
+        .map(|k| c64::new(if k / n == k % n { 1.0 } else { 0.0 }, 0.0))
+        .collect();
+    for c in 0..n {
+        let p = (c..n).max_by(|&i, &j| m[i * n + c].norm().total_cmp(&m[j * n + c].norm()))?;
+        if m[p * n + c].norm() == 0.0 {
+            return None;
+        }
+        if p != c {
+            for j in 0..n {
+                m.swap(p * n + j, c * n + j);
+                inv.swap(p * n + j, c * n + j);
+            }
+        }
+        let d = c64::new(1.0, 0.0) / m[c * n + c];
+        for j in 0..n {
+            m[c * n + j] *= d;
+            inv[c * n + j] *= d;
+        }
+        for i in 0..n {
+            if i == c {
+                continue;
+            }
+            let f = m[i * n + c];
+            if f == c64::new(0.0, 0.0) {
+                continue;
+            }
+            for j in 0..n {
+                let (mc, ic) = (m[c * n + j], inv[c * n + j]);
+                m[i * n + j] -= f * mc;
+                inv[i * n + j] -= f * ic;
+            }
+        }
+    }
+    if inv.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
+        Some(Mat::from_fn(n, n, |i, j| inv[i * n + j]))
+    } else {
+        None
     }
 }
 
@@ -148,15 +193,11 @@ impl Condensed {
                     hk[(i, j)] = rhs[ci];
                 }
             }
-            let lk = hk.partial_piv_lu().solve(Mat::<c64>::identity(nc, nc));
-            if lk
-                .col_iter()
-                .any(|c| c.iter().any(|v| !(v.re.is_finite() && v.im.is_finite())))
-            {
-                return Err(Error::Numerical(format!(
+            let lk = invert(&hk).ok_or_else(|| {
+                Error::Numerical(format!(
                     "harmonic balance: the receptance at the nonlinear DOFs is singular at speed {speed} rad/s, harmonic {k}"
-                )));
-            }
+                ))
+            })?;
             let mut pk = vec![c64::new(0.0, 0.0); nc];
             if let Some(f) = &force[k] {
                 rhs.copy_from_slice(f);

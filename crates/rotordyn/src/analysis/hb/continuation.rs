@@ -239,8 +239,14 @@ fn tangent(
     sc: &Scales,
 ) -> Result<(Vec<f64>, f64)> {
     let n = y.len() - 1;
-    let rl = prob.r_lambda(&y[..n], y[n])?;
-    let lu = Lu::new(&bordered(ev, &rl, prev, sc))?;
+    let rl = prob.r_lambda(&y[..n], y[n], &ev.r)?;
+    tangent_with(ev, &rl, prev, sc)
+}
+
+/// [`tangent`] with a given ∂R/∂λ.
+fn tangent_with(ev: &Eval, rl: &[f64], prev: &[f64], sc: &Scales) -> Result<(Vec<f64>, f64)> {
+    let n = rl.len();
+    let lu = Lu::new(&bordered(ev, rl, prev, sc))?;
     let mut e = vec![0.0; n + 1];
     e[n] = 1.0;
     lu.solve(&mut e);
@@ -254,7 +260,7 @@ fn tangent(
     Ok((sc.unscale(&e), lu.det_sign))
 }
 
-type Corrected<'a> = (Vec<f64>, usize, Eval, Rc<Prepared<'a>>);
+type Corrected<'a> = (Vec<f64>, usize, Eval, Rc<Prepared<'a>>, Option<Vec<f64>>);
 
 /// Newton on R(y) = 0, ⟨t̃, D⁻¹(y − anchor)⟩ = s from `y0` (t̃ the scaled unit of `normal`).
 fn correct<'a>(
@@ -269,19 +275,24 @@ fn correct<'a>(
     let unit = sc.scaled_unit(normal);
     let mut y = y0.to_vec();
     let mut last_rel = f64::INFINITY;
+    // ∂R/∂λ from the first iterate only (a chord for λ): it moves neither the solution nor
+    // the constraint, and saves a condensation per iteration.
+    let mut rl: Option<Vec<f64>> = None;
     for it in 0..=prob.max_it {
         let (ev, prep) = prob.eval(&y[..n], y[n], true)?;
         let g = sc.along(&unit, &y, anchor) - s;
         let rel = ev.relative();
         if rel <= prob.tol && g.abs() <= 1e-10 {
-            return Ok((y, it, ev, prep));
+            return Ok((y, it, ev, prep, rl));
         }
         if it == prob.max_it || (it >= 3 && rel > 10.0 * last_rel) || !rel.is_finite() {
             break;
         }
         last_rel = rel;
-        let rl = prob.r_lambda(&y[..n], y[n])?;
-        let lu = Lu::new(&bordered(&ev, &rl, &unit, sc))?;
+        if rl.is_none() {
+            rl = Some(prob.r_lambda(&y[..n], y[n], &ev.r)?);
+        }
+        let lu = Lu::new(&bordered(&ev, rl.as_ref().expect("set above"), &unit, sc))?;
         let mut d: Vec<f64> = ev.r.iter().map(|v| -v / ev.scale).collect();
         d.push(-g);
         lu.solve(&mut d);
@@ -406,7 +417,7 @@ pub(crate) fn solve_point(
         Some(g) => g.to_vec(),
         None => vec![0.0; n],
     };
-    let s = prob.newton(&x0, speed)?;
+    let s = prob.newton_homotopy(&x0, speed)?;
     let basis = if opts.stability {
         Some(StabilityBasis::new(
             &s.prep.cond.linear,
@@ -475,7 +486,7 @@ pub(crate) fn run(source: Source, opts: &HbOptions, cont: &ContinuationOptions) 
     let dir = (to - from).signum();
     let mut prob = Problem::new(source, opts, from, span)?;
     let n = prob.dim();
-    let first = prob.newton(&vec![0.0; n], from).map_err(|e| {
+    let first = prob.newton_homotopy(&vec![0.0; n], from).map_err(|e| {
         Error::Numerical(format!(
             "harmonic balance: no solution found at the start of the range ({e}); start where the response is small"
         ))
@@ -546,11 +557,17 @@ pub(crate) fn run(source: Source, opts: &HbOptions, cont: &ContinuationOptions) 
             .zip(&t_unit)
             .map(|(a, t)| a + ds * t)
             .collect();
-        let attempt =
-            correct(&mut prob, &pred, &t_unit, &prev.y, ds, &sc).and_then(|(y, it, ev, prep)| {
-                let (t, det) = tangent(&mut prob, &ev, &y, &unit_prev, &sc)?;
+        // The new tangent with the corrector's ∂R/∂λ (from its first iterate, O(ds) away):
+        // good enough for the predictor, and the folds do not depend on it.
+        let attempt = correct(&mut prob, &pred, &t_unit, &prev.y, ds, &sc).and_then(
+            |(y, it, ev, prep, rl)| {
+                let (t, det) = match rl {
+                    Some(rl) => tangent_with(&ev, &rl, &unit_prev, &sc)?,
+                    None => tangent(&mut prob, &ev, &y, &unit_prev, &sc)?,
+                };
                 Ok((y, it, ev, prep, t, det))
-            });
+            },
+        );
         let (y, it, ev, prep, t, det) = match attempt {
             Ok(v) => v,
             Err(err) => {
@@ -796,8 +813,19 @@ fn locate_one(
         return Err(Error::Numerical("bifurcation: degenerate segment".into()));
     }
     let mut mu_track = mu0;
+    // Period doubling: the largest multiplier near the negative real axis (a tracked one
+    // could jump to its real partner, which moves inwards); Neimark–Sacker: the multiplier
+    // nearest the last estimate.
     let modulus_test = |st: &Stability, track: c64| {
-        let m = nearest(st, track);
+        let m = if kind == BifurcationKind::PeriodDoubling {
+            st.multipliers_c()
+                .into_iter()
+                .filter(|m| m.re < 0.0 && m.im.abs() <= 0.2 * m.norm())
+                .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+                .unwrap_or_else(|| nearest(st, track))
+        } else {
+            nearest(st, track)
+        };
         (m, m.norm() - 1.0)
     };
     let (mut s_lo, mut s_hi) = (0.0, sb);
@@ -827,7 +855,7 @@ fn locate_one(
         let y0: Vec<f64> = (0..=n)
             .map(|i| a.y[i] + (s / sb) * (b.y[i] - a.y[i]))
             .collect();
-        let (y, it, ev, prep) = correct(prob, &y0, &a.t, &a.y, s, sc)?;
+        let (y, it, ev, prep, _) = correct(prob, &y0, &a.t, &a.y, s, sc)?;
         let g = match kind {
             BifurcationKind::Fold | BifurcationKind::BranchPoint => {
                 let (t, det) = tangent(prob, &ev, &y, &unit, sc)?;

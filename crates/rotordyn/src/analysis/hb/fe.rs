@@ -217,12 +217,13 @@ impl FeHb {
             });
         }
         let band = |a: &Mat<f64>| BandMatrix::from_dense_with(a, kl, ku);
+        // An orbit is named after the element whose first DOF is the node's x, if any.
         let label_of = |node: usize| -> String {
             nl.iter()
                 .find(|e| {
-                    e.dofs()
-                        .iter()
-                        .any(|&d| matches!(sys.dofs.describe(d), Some((nd, Dof::X)) if nd == node))
+                    e.dofs().first().is_some_and(
+                        |&d| matches!(sys.dofs.describe(d), Some((nd, Dof::X)) if nd == node),
+                    )
                 })
                 .map_or(format!("node {node}"), |e| e.label().to_string())
         };

@@ -22,7 +22,7 @@ use super::aft::{cos_block, sin_block};
 use super::system::LinearMatrices;
 use crate::error::{Error, Result};
 use crate::linalg::band::BandMatrix;
-use crate::linalg::eig::{balance, submatrix};
+use crate::linalg::eig::{balance, dense_quadratic_eigen, submatrix};
 use crate::linalg::reduced::ReducedBasis;
 
 /// Floquet stability of one periodic solution.
@@ -60,6 +60,37 @@ pub(crate) struct StabilityBasis {
     t: Mat<f64>,
     /// Number of nonlinear (boundary) coordinates, the first reduced coordinates.
     pub nb: usize,
+    /// Coordinates that nothing couples to the nonlinear ones (a linear time-invariant part:
+    /// its multipliers are e^{λT} of its own eigenvalues).
+    decoupled: Vec<usize>,
+}
+
+/// The coordinates connected to `seeds` through the nonzeros of M, D, K (sorted).
+fn coupled_component(lin: &LinearMatrices, seeds: &[usize]) -> Vec<usize> {
+    let n = lin.k.n;
+    let mut seen = vec![false; n];
+    let mut stack: Vec<usize> = seeds.to_vec();
+    for &s in seeds {
+        seen[s] = true;
+    }
+    let (kl, ku) = (lin.k.kl, lin.k.ku);
+    while let Some(i) = stack.pop() {
+        let lo = i.saturating_sub(kl.max(ku));
+        let hi = (i + kl.max(ku)).min(n - 1);
+        for j in lo..=hi {
+            if seen[j] {
+                continue;
+            }
+            let nz = [&lin.m, &lin.d, &lin.k]
+                .iter()
+                .any(|a| a.get(i, j) != 0.0 || a.get(j, i) != 0.0);
+            if nz {
+                seen[j] = true;
+                stack.push(j);
+            }
+        }
+    }
+    (0..n).filter(|&i| seen[i]).collect()
 }
 
 impl StabilityBasis {
@@ -68,17 +99,23 @@ impl StabilityBasis {
     pub fn new(lin: &LinearMatrices, coords: &[usize], modes: usize) -> Result<StabilityBasis> {
         let n = lin.k.n;
         let nb = coords.len();
-        let interior: Vec<usize> = (0..n)
+        let coupled = coupled_component(lin, coords);
+        let decoupled: Vec<usize> = (0..n)
+            .filter(|i| coupled.binary_search(i).is_err())
+            .collect();
+        let interior: Vec<usize> = coupled
+            .iter()
+            .copied()
             .filter(|i| coords.binary_search(i).is_err())
             .collect();
         let ni = interior.len();
         if ni <= modes {
             // Exact: the identity in the order [coords, interior].
-            let mut t = Mat::<f64>::zeros(n, n);
+            let mut t = Mat::<f64>::zeros(n, nb + ni);
             for (j, &c) in coords.iter().chain(&interior).enumerate() {
                 t[(c, j)] = 1.0;
             }
-            return Ok(StabilityBasis { t, nb });
+            return Ok(StabilityBasis { t, nb, decoupled });
         }
         let sym = |a: &BandMatrix<f64>| {
             let d = a.to_dense();
@@ -121,7 +158,7 @@ impl StabilityBasis {
                 t[(g, nb + a)] = phi[(i, a)];
             }
         }
-        Ok(StabilityBasis { t, nb })
+        Ok(StabilityBasis { t, nb, decoupled })
     }
 
     /// Number of reduced coordinates.
@@ -277,6 +314,12 @@ pub(crate) fn hill(
         .iter()
         .map(|&(_, l)| (l, (l * period).exp()))
         .collect();
+    if !basis.decoupled.is_empty() {
+        let d = &basis.decoupled;
+        let sub = |a: &BandMatrix<f64>| Mat::from_fn(d.len(), d.len(), |i, j| a.get(d[i], d[j]));
+        let e = dense_quadratic_eigen(&sub(&lin.m), &sub(&lin.d), &sub(&lin.k))?;
+        out.extend(e.values.iter().map(|&l| (l, (l * period).exp())));
+    }
     out.sort_by(|x, y| y.1.norm().total_cmp(&x.1.norm()));
     let max = out.first().map_or(0.0, |x| x.1.norm());
     let unstable = out.iter().filter(|x| x.1.norm() > 1.0).count();

@@ -47,9 +47,12 @@ pub(crate) fn blocks_of(q: &[Vec<c64>], coord: usize) -> Vec<f64> {
 /// Value at phase θ of block-layout harmonics.
 pub(crate) fn value_at(c: &[f64], theta: f64) -> f64 {
     let h = (c.len() - 1) / 2;
+    let (s1, c1) = theta.sin_cos();
+    let (mut s, mut co) = (0.0, 1.0);
     let mut v = c[0];
     for k in 1..=h {
-        let (s, co) = (k as f64 * theta).sin_cos();
+        // (cos kθ, sin kθ) by rotation.
+        (co, s) = (co * c1 - s * s1, s * c1 + co * s1);
         v += c[cos_block(k)] * co + c[sin_block(k)] * s;
     }
     v

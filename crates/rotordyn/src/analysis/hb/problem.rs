@@ -66,6 +66,8 @@ pub(crate) struct Problem<'a> {
     pub aft_hill: Option<Aft>,
     /// Scale of λ for the finite-difference step of ∂R/∂λ.
     pub lambda_scale: f64,
+    /// Factor on the external forces (the start-up homotopy; 1 otherwise).
+    force_scale: f64,
     cache: Vec<(u64, Rc<Prepared<'a>>)>,
 }
 
@@ -94,6 +96,7 @@ impl<'a> Problem<'a> {
                 Aft::new((4 * hs + 1).max(16).next_power_of_two().max(n), hs)
             }),
             lambda_scale: lambda_scale.abs().max(lambda0.abs() * 1e-3).max(1e-300),
+            force_scale: 1.0,
             cache: Vec::new(),
         };
         let sys = p.system(lambda0)?;
@@ -169,6 +172,7 @@ impl<'a> Problem<'a> {
             &mut self.aft,
             x,
             jac,
+            self.force_scale,
         );
         if e.r.iter().any(|v| !v.is_finite()) {
             return Err(Error::Numerical(format!(
@@ -178,18 +182,40 @@ impl<'a> Problem<'a> {
         Ok((e, prep))
     }
 
-    /// ∂R/∂λ by central differences (one-sided near speed 0).
-    pub fn r_lambda(&mut self, x: &[f64], lambda: f64) -> Result<Vec<f64>> {
-        let h = 1e-6 * lambda.abs().max(self.lambda_scale);
-        let (lo, hi) = if self.is_speed() && lambda - h <= 0.0 {
-            (lambda, lambda + h)
-        } else {
-            (lambda - h, lambda + h)
+    /// ∂R/∂λ by a forward difference from `r` = R(x, λ). Its O(h) error only slows the
+    /// corrector: the solutions, and the folds (where ∂R/∂X is singular), do not depend on it.
+    pub fn r_lambda(&mut self, x: &[f64], lambda: f64, r: &[f64]) -> Result<Vec<f64>> {
+        let h = 1e-7 * lambda.abs().max(self.lambda_scale);
+        let (b, _) = self.eval(x, lambda + h, false)?;
+        Ok(b.r.iter().zip(r).map(|(p, m)| (p - m) / h).collect())
+    }
+
+    /// Newton from `x0` at λ; if it fails, a homotopy in the external forces from 0 to their
+    /// full size (steps of a quarter, halved on failure and grown on success), each step a
+    /// Newton solve from the last.
+    pub fn newton_homotopy(&mut self, x0: &[f64], lambda: f64) -> Result<Solved<'a>> {
+        let first = match self.newton(x0, lambda) {
+            Ok(s) => return Ok(s),
+            Err(e) => e,
         };
-        let (a, _) = self.eval(x, lo, false)?;
-        let (b, _) = self.eval(x, hi, false)?;
-        let d = hi - lo;
-        Ok(b.r.iter().zip(&a.r).map(|(p, m)| (p - m) / d).collect())
+        let (mut s, mut step) = (0.0f64, 0.25f64);
+        let mut x = vec![0.0; x0.len()];
+        let out = loop {
+            let t = (s + step).min(1.0);
+            self.force_scale = t;
+            match self.newton(&x, lambda) {
+                Ok(sol) if t == 1.0 => break Ok(sol),
+                Ok(sol) => {
+                    s = t;
+                    x = sol.x;
+                    step *= 1.5;
+                }
+                Err(_) if step > 1e-3 => step *= 0.5,
+                Err(_) => break Err(first),
+            }
+        };
+        self.force_scale = 1.0;
+        out
     }
 
     /// Newton's method at fixed λ from `x0` (with a backtracking line search).

@@ -223,7 +223,8 @@ fn p_real(cond: &Condensed) -> Vec<f64> {
     p
 }
 
-/// R(X) (and ∂R/∂X with `jac`) at the condensation `cond`.
+/// R(X) (and ∂R/∂X with `jac`) at the condensation `cond`, the external forces scaled by
+/// `force_scale` (1 but in the start-up homotopy).
 pub(crate) fn evaluate(
     cond: &Condensed,
     elements: &[Box<dyn NonlinearElement>],
@@ -231,13 +232,17 @@ pub(crate) fn evaluate(
     aft: &mut Aft,
     x: &[f64],
     jac: bool,
+    force_scale: f64,
 ) -> Eval {
     let nc = cond.coords.len();
     let dim = x.len();
     let (g, mats) = nonlinear_harmonics(elements, maps, nc, aft, cond.speed, cond.omega, x, jac);
     let mut lx = vec![0.0; dim];
     linear_apply(cond, x, &mut lx);
-    let p = p_real(cond);
+    let mut p = p_real(cond);
+    if force_scale != 1.0 {
+        p.iter_mut().for_each(|v| *v *= force_scale);
+    }
     let mut r = vec![0.0; dim];
     let mut lin_norm = 0.0f64;
     for i in 0..dim {
