@@ -16,6 +16,13 @@ ds = .01;
 Sopt = struct('jac','none');
 % Octave's optimset takes no function handle: the solver options go in as the 8th argument.
 Solopt = optimset(optimset('fsolve'), 'Display', 'off', 'Jacobian', 'on', 'MaxIter', 50);
+% NLVIB_TIGHT=1: fsolve to 1e-14 (for the agreement check; the timing uses the defaults).
+tight = ~isempty(getenv('NLVIB_TIGHT'));
+suffix = '';
+if tight
+  Solopt = optimset(Solopt, 'TolFun', 1e-14, 'TolX', 1e-14);
+  suffix = '_tight';
+end
 tic; c0 = cputime;
 X = solve_and_continue(x0, @(X) HB_residual_Duffing(X,mu,zeta,kappa,gamma,P,H,N), ...
                        Om_s, Om_e, ds, Sopt, {}, Solopt);
@@ -23,5 +30,5 @@ t = toc; tc = cputime - c0;
 a = sqrt(X(2,:).^2 + X(3,:).^2);
 [amax, i] = max(a);
 printf('NLvib Duffing: %d points in %.3f s (CPU %.3f s); peak a = %.6f at Omega = %.6f\n', size(X,2), t, tc, amax, X(end,i));
-dlmwrite('nlvib_duffing.csv', X', 'precision', '%.16e');
-fid = fopen('nlvib_duffing_time.txt', 'w'); fprintf(fid, '%.6f %.6f %d\n', t, tc, size(X,2)); fclose(fid);
+dlmwrite(['nlvib_duffing' suffix '.csv'], X', 'precision', '%.16e');
+fid = fopen(['nlvib_duffing' suffix '_time.txt'], 'w'); fprintf(fid, '%.6f %.6f %d\n', t, tc, size(X,2)); fclose(fid);

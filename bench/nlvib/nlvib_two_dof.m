@@ -21,10 +21,17 @@ y0(length(Q1)+(1:2*length(Q1))) = [real(Q1);-imag(Q1)];
 ds = .02;
 Sopt = struct('Dscale',[1e-0*ones(size(y0));Om_s]);
 Solopt = optimset(optimset('fsolve'), 'Display', 'off', 'Jacobian', 'on', 'MaxIter', 50);
+% NLVIB_TIGHT=1: fsolve to 1e-14 (for the agreement check; the timing uses the defaults).
+tight = ~isempty(getenv('NLVIB_TIGHT'));
+suffix = '';
+if tight
+  Solopt = optimset(Solopt, 'TolFun', 1e-14, 'TolX', 1e-14);
+  suffix = '_tight';
+end
 tic; c0 = cputime;
 X = solve_and_continue(y0, @(X) HB_residual(X,oscillator,H,N,analysis), ...
                        Om_s, Om_e, ds, Sopt, {}, Solopt);
 t = toc; tc = cputime - c0;
 printf('NLvib two-DOF: %d points in %.3f s (CPU %.3f s)\n', size(X,2), t, tc);
-dlmwrite('nlvib_two_dof.csv', X', 'precision', '%.16e');
-fid = fopen('nlvib_two_dof_time.txt', 'w'); fprintf(fid, '%.6f %.6f %d\n', t, tc, size(X,2)); fclose(fid);
+dlmwrite(['nlvib_two_dof' suffix '.csv'], X', 'precision', '%.16e');
+fid = fopen(['nlvib_two_dof' suffix '_time.txt'], 'w'); fprintf(fid, '%.6f %.6f %d\n', t, tc, size(X,2)); fclose(fid);

@@ -3,7 +3,8 @@
 # and 02 (two-DOF chain with cubic springs, H = 7, Ω 0.8 → 1.4): same equations, same H.
 # NLvib lives in ../shared/peers/NLvib (override with NLVIB=...); Octave:
 #   apt-get install -y --no-install-recommends octave
-# Run from the repository root or from here:  sh bench/nlvib/run.sh
+# Run from the repository root or from here:  sh bench/nlvib/run.sh  (SKIP_TIGHT=1: compare
+# with NLvib's default-tolerance branches instead of the tight ones, no 10-minute Octave run)
 set -e
 cd "$(dirname "$0")"
 ROOT=$(cd ../.. && pwd)
@@ -11,9 +12,15 @@ cargo build --release --manifest-path "$ROOT/Cargo.toml" -p rotordyn --example b
 BIN="$ROOT/target/release/rotordyn"
 EX="$ROOT/target/release/examples/bench_nlvib"
 
-echo "== NLvib (Octave) =="
+echo "== NLvib (Octave), its default fsolve tolerances: the timing =="
 octave-cli --no-gui nlvib_duffing.m 2>/dev/null | grep '^NLvib'
 octave-cli --no-gui nlvib_two_dof.m 2>/dev/null | grep '^NLvib'
+if [ -z "$SKIP_TIGHT" ]; then
+  echo "== NLvib with fsolve to 1e-14: the branches of the agreement check (the Duffing one takes ~10 min) =="
+  NLVIB_TIGHT=1 octave-cli --no-gui nlvib_duffing.m 2>/dev/null | grep '^NLvib'
+  NLVIB_TIGHT=1 octave-cli --no-gui nlvib_two_dof.m 2>/dev/null | grep '^NLvib'
+  TIGHT=_tight
+fi
 
 echo "== rotordyn hb (the command, wall time of the whole process, best of 5) =="
 best() {
@@ -31,6 +38,6 @@ echo "two-DOF, no stability:   $(best "$BIN" hb two_dof.toml --speeds 0.8rad/s:1
 
 echo "== agreement with NLvib's points, and the library's time =="
 echo "-- duffing"
-"$EX" duffing.toml nlvib_duffing.csv 0.5 1.6 7 0.18 20
+"$EX" duffing.toml nlvib_duffing$TIGHT.csv 0.5 1.6 7 0.18 20
 echo "-- two-DOF"
-"$EX" two_dof.toml nlvib_two_dof.csv 0.8 1.4 7 0.11 30
+"$EX" two_dof.toml nlvib_two_dof$TIGHT.csv 0.8 1.4 7 0.11 30

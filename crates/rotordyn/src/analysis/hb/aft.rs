@@ -74,7 +74,7 @@ impl Aft {
 
     /// Samples of q (`deriv` = None) or of ω dq/dθ (`deriv` = Some(ω)) from a coordinate's
     /// 2H+1 harmonic values `coef(block)`, written into `out` (N values).
-    pub fn to_time(&mut self, coef: impl Fn(usize) -> f64, deriv: Option<f64>, out: &mut [f64]) {
+    pub fn synthesize(&mut self, coef: impl Fn(usize) -> f64, deriv: Option<f64>, out: &mut [f64]) {
         self.spec.fill(Complex::new(0.0, 0.0));
         match deriv {
             None => self.spec[0] = Complex::new(coef(0), 0.0),
@@ -99,7 +99,7 @@ impl Aft {
 
     /// The 2H+1 harmonic values of N samples (`samples` is left unchanged), added into
     /// `add(block, value)`.
-    pub fn to_freq(&mut self, samples: &[f64], mut add: impl FnMut(usize, f64)) {
+    pub fn analyze(&mut self, samples: &[f64], mut add: impl FnMut(usize, f64)) {
         self.time.copy_from_slice(samples);
         self.fwd
             .process_with_scratch(&mut self.time, &mut self.spec, &mut self.scratch_f)
@@ -176,7 +176,7 @@ mod tests {
         let mut aft = Aft::new(n, h);
         let coef: Vec<f64> = (0..2 * h + 1).map(|i| 0.3 * i as f64 - 1.0).collect();
         let mut q = vec![0.0; n];
-        aft.to_time(|b| coef[b], None, &mut q);
+        aft.synthesize(|b| coef[b], None, &mut q);
         for (i, &qi) in q.iter().enumerate() {
             let th = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
             let mut e = coef[0];
@@ -187,13 +187,13 @@ mod tests {
             assert!((e - qi).abs() < 1e-13);
         }
         let mut back = vec![0.0; 2 * h + 1];
-        aft.to_freq(&q, |b, v| back[b] += v);
+        aft.analyze(&q, |b, v| back[b] += v);
         for (a, b) in coef.iter().zip(&back) {
             assert!((a - b).abs() < 1e-13);
         }
         let w = 3.0;
         let mut v = vec![0.0; n];
-        aft.to_time(|b| coef[b], Some(w), &mut v);
+        aft.synthesize(|b| coef[b], Some(w), &mut v);
         for (i, &vi) in v.iter().enumerate() {
             let th = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
             let mut e = 0.0;
@@ -227,10 +227,10 @@ mod tests {
             galerkin_block(h, &cs, |a, b, v| g[a * nb + b] = v);
             for b in 0..nb {
                 let mut phi = vec![0.0; n];
-                aft.to_time(|x| if x == b { 1.0 } else { 0.0 }, None, &mut phi);
+                aft.synthesize(|x| if x == b { 1.0 } else { 0.0 }, None, &mut phi);
                 let prod: Vec<f64> = phi.iter().zip(&jt).map(|(p, j)| p * j).collect();
                 let mut col = vec![0.0; nb];
-                aft.to_freq(&prod, |a, v| col[a] += v);
+                aft.analyze(&prod, |a, v| col[a] += v);
                 for a in 0..nb {
                     assert!(
                         (col[a] - g[a * nb + b]).abs() < 1e-13,

@@ -809,7 +809,7 @@ fn locate_one(
     let n = prob.dim();
     let unit = sc.scaled_unit(&a.t);
     let sb = sc.along(&unit, &b.y, &a.y);
-    if !(sb > 0.0) {
+    if sb.is_nan() || sb <= 0.0 {
         return Err(Error::Numerical("bifurcation: degenerate segment".into()));
     }
     let mut mu_track = mu0;

@@ -80,8 +80,12 @@ struct Samples {
     dv: Vec<Vec<f64>>,
 }
 
+/// ∂G/∂X and Galerkin(∂f/∂q̇).
+pub(crate) type Galerkin = (Mat<f64>, Mat<f64>);
+
 /// Evaluates the elements at the N samples of the motion `x` and returns G (n_c (2H+1)) and,
 /// with `jac`, the Galerkin matrices (∂G/∂X, Galerkin(∂f/∂q̇)).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn nonlinear_harmonics(
     elements: &[Box<dyn NonlinearElement>],
     maps: &[ElementMap],
@@ -91,15 +95,15 @@ pub(crate) fn nonlinear_harmonics(
     omega: f64,
     x: &[f64],
     jac: bool,
-) -> (Vec<f64>, Option<(Mat<f64>, Mat<f64>)>) {
+) -> (Vec<f64>, Option<Galerkin>) {
     let (n, h) = (aft.n, aft.h);
     let nb = 2 * h + 1;
     let dim = nc * nb;
     let mut qt = vec![0.0; nc * n];
     let mut vt = vec![0.0; nc * n];
     for c in 0..nc {
-        aft.to_time(|b| x[b * nc + c], None, &mut qt[c * n..(c + 1) * n]);
-        aft.to_time(|b| x[b * nc + c], Some(omega), &mut vt[c * n..(c + 1) * n]);
+        aft.synthesize(|b| x[b * nc + c], None, &mut qt[c * n..(c + 1) * n]);
+        aft.synthesize(|b| x[b * nc + c], Some(omega), &mut vt[c * n..(c + 1) * n]);
     }
     let mut g = vec![0.0; dim];
     let mut mats = jac.then(|| (Mat::<f64>::zeros(dim, dim), Mat::<f64>::zeros(dim, dim)));
@@ -144,7 +148,7 @@ pub(crate) fn nonlinear_harmonics(
             }
         }
         for (a, &c) in map.local.iter().enumerate() {
-            aft.to_freq(&s.f[a], |b, val| g[b * nc + c] += val);
+            aft.analyze(&s.f[a], |b, val| g[b * nc + c] += val);
         }
         if let Some((dg, gv)) = mats.as_mut() {
             for a in 0..ne {
