@@ -18,6 +18,7 @@ macro_rules! outln {
 }
 
 mod cmd_blade;
+mod cmd_hb;
 mod cmd_stability;
 mod cmd_static;
 mod cmd_sweep;
@@ -126,6 +127,9 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Periodic responses by harmonic balance over a speed range, through folds, with
+    /// Floquet stability and bifurcations (finite-element rotors with nonlinear elements).
+    Hb(cmd_hb::HbArgs),
     #[command(flatten)]
     Forced(cmd_unbalance::Forced),
     /// Undamped critical speed map: critical speeds against bearing stiffness.
@@ -173,6 +177,7 @@ fn main() -> ExitCode {
         Command::Transient(args) => cmd_transient::run(&args),
         Command::Sweep(args) => cmd_sweep::run(&args),
         Command::Merge { dir, json } => cmd_sweep::merge(&dir, json),
+        Command::Hb(args) => cmd_hb::run(&args),
         Command::Forced(c) => c.run(),
         Command::Ucs {
             model,

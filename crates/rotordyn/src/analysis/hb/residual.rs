@@ -80,8 +80,12 @@ struct Samples {
     dv: Vec<Vec<f64>>,
 }
 
+/// ∂G/∂X and Galerkin(∂f/∂q̇).
+pub(crate) type Galerkin = (Mat<f64>, Mat<f64>);
+
 /// Evaluates the elements at the N samples of the motion `x` and returns G (n_c (2H+1)) and,
 /// with `jac`, the Galerkin matrices (∂G/∂X, Galerkin(∂f/∂q̇)).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn nonlinear_harmonics(
     elements: &[Box<dyn NonlinearElement>],
     maps: &[ElementMap],
@@ -91,15 +95,15 @@ pub(crate) fn nonlinear_harmonics(
     omega: f64,
     x: &[f64],
     jac: bool,
-) -> (Vec<f64>, Option<(Mat<f64>, Mat<f64>)>) {
+) -> (Vec<f64>, Option<Galerkin>) {
     let (n, h) = (aft.n, aft.h);
     let nb = 2 * h + 1;
     let dim = nc * nb;
     let mut qt = vec![0.0; nc * n];
     let mut vt = vec![0.0; nc * n];
     for c in 0..nc {
-        aft.to_time(|b| x[b * nc + c], None, &mut qt[c * n..(c + 1) * n]);
-        aft.to_time(|b| x[b * nc + c], Some(omega), &mut vt[c * n..(c + 1) * n]);
+        aft.synthesize(|b| x[b * nc + c], None, &mut qt[c * n..(c + 1) * n]);
+        aft.synthesize(|b| x[b * nc + c], Some(omega), &mut vt[c * n..(c + 1) * n]);
     }
     let mut g = vec![0.0; dim];
     let mut mats = jac.then(|| (Mat::<f64>::zeros(dim, dim), Mat::<f64>::zeros(dim, dim)));
@@ -144,7 +148,7 @@ pub(crate) fn nonlinear_harmonics(
             }
         }
         for (a, &c) in map.local.iter().enumerate() {
-            aft.to_freq(&s.f[a], |b, val| g[b * nc + c] += val);
+            aft.analyze(&s.f[a], |b, val| g[b * nc + c] += val);
         }
         if let Some((dg, gv)) = mats.as_mut() {
             for a in 0..ne {
@@ -223,7 +227,8 @@ fn p_real(cond: &Condensed) -> Vec<f64> {
     p
 }
 
-/// R(X) (and ∂R/∂X with `jac`) at the condensation `cond`.
+/// R(X) (and ∂R/∂X with `jac`) at the condensation `cond`, the external forces scaled by
+/// `force_scale` (1 but in the start-up homotopy).
 pub(crate) fn evaluate(
     cond: &Condensed,
     elements: &[Box<dyn NonlinearElement>],
@@ -231,13 +236,17 @@ pub(crate) fn evaluate(
     aft: &mut Aft,
     x: &[f64],
     jac: bool,
+    force_scale: f64,
 ) -> Eval {
     let nc = cond.coords.len();
     let dim = x.len();
     let (g, mats) = nonlinear_harmonics(elements, maps, nc, aft, cond.speed, cond.omega, x, jac);
     let mut lx = vec![0.0; dim];
     linear_apply(cond, x, &mut lx);
-    let p = p_real(cond);
+    let mut p = p_real(cond);
+    if force_scale != 1.0 {
+        p.iter_mut().for_each(|v| *v *= force_scale);
+    }
     let mut r = vec![0.0; dim];
     let mut lin_norm = 0.0f64;
     for i in 0..dim {
