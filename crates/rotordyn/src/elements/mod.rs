@@ -10,6 +10,7 @@ pub mod blade_rub;
 pub mod contact;
 pub mod disk;
 pub mod drive;
+pub mod flexible_disk;
 pub mod nonlinear;
 pub mod quadrature;
 pub mod rub;
