@@ -239,6 +239,7 @@ fn small_rotor(bearing_c: f64) -> Model {
             axial: false,
         },
         blades: vec![],
+        flexible_disks: vec![],
         nonlinear: Default::default(),
         lumped: None,
     }

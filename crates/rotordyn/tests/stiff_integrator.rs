@@ -322,6 +322,7 @@ fn rub_problem() -> (
             axial: false,
         },
         blades: vec![],
+        flexible_disks: vec![],
         nonlinear: Default::default(),
         lumped: None,
     };

@@ -39,6 +39,10 @@ impl BandCache {
         basis: &ReducedBasis,
         speeds: &[f64],
     ) -> Option<BandCache> {
+        if sys.has_spin_stiffness() {
+            // Ω²-dependent disk stiffness is not cached: dense blocks.
+            return None;
+        }
         let mut local = vec![usize::MAX; sys.n()];
         for (l, &g) in idx.iter().enumerate() {
             local[g] = l;

@@ -31,6 +31,8 @@ pub enum ModeKind {
     Axial,
     /// Blade-dominated.
     Blade,
+    /// A flexible disk's own mode (90 % of the kinetic energy in the disk's ring DOFs).
+    Disk,
     /// No group holds 90 % of the kinetic energy.
     Coupled,
 }
@@ -56,6 +58,9 @@ pub struct Mode {
     pub kind: ModeKind,
     /// A rigid-body (zero-frequency) mode.
     pub rigid_body: bool,
+    /// Nodal diameters of the flexible-disk harmonic holding most of the disk's energy, when
+    /// the disks hold at least 10 % of the mode's kinetic energy.
+    pub nodal_diameters: Option<usize>,
     /// Displacement shape (global DOF order), largest component scaled to 1.
     #[serde(skip)]
     pub shape: Vec<c64>,
@@ -77,23 +82,67 @@ pub struct ModalOptions {
     pub n_modes: Option<usize>,
 }
 
-/// Kinetic-energy fractions of a shape in the lateral, torsion and axial groups.
-fn group_fractions(shape: &[c64], groups: &[DofGroup], mdiag: &[f64]) -> [f64; 3] {
-    let mut e = [0.0; 3];
+/// Kinetic-energy fractions of a shape in the lateral, torsion, axial and disk groups.
+fn group_fractions(shape: &[c64], groups: &[DofGroup], mdiag: &[f64]) -> [f64; 4] {
+    let mut e = [0.0; 4];
     for ((x, g), m) in shape.iter().zip(groups).zip(mdiag) {
         let v = m * x.norm_sqr();
         match g {
             DofGroup::Lateral => e[0] += v,
             DofGroup::Torsion => e[1] += v,
             DofGroup::Axial => e[2] += v,
+            DofGroup::Disk => e[3] += v,
         }
     }
     let s: f64 = e.iter().sum::<f64>().max(f64::MIN_POSITIVE);
-    [e[0] / s, e[1] / s, e[2] / s]
+    e.map(|v| v / s)
+}
+
+/// The harmonic with the most disk kinetic energy, when the disks hold ≥ 10 % of the total.
+fn disk_harmonic(shape: &[c64], dofs: &DofMap, mdiag: &[f64], disk_fraction: f64) -> Option<usize> {
+    if disk_fraction < 0.1 {
+        return None;
+    }
+    dofs.flexible
+        .iter()
+        .map(|r| {
+            let e: f64 = (r.start..r.start + r.len)
+                .map(|i| mdiag[i] * shape[i].norm_sqr())
+                .sum();
+            (r.n, e)
+        })
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(n, _)| n)
+}
+
+/// Travelling direction of a disk wave: the cos and sin blocks' deflections W of harmonic
+/// n ≥ 1 play the part of x and y (forward = travelling with the spin).
+fn disk_wave(shape: &[c64], dofs: &DofMap, n: usize) -> Whirl {
+    let (mut fwd, mut bwd) = (0.0, 0.0);
+    for r in dofs.flexible.iter().filter(|r| r.n == n && n > 0) {
+        let per = crate::model::flexible_disk::FlexibleDisk::fields(n).per_node();
+        let half = r.len / 2;
+        for k in (0..half).step_by(per) {
+            let (a, b) = (shape[r.start + k], shape[r.start + half + k]);
+            let w = a.norm_sqr() + b.norm_sqr();
+            match node_whirl(a, b) {
+                s if s > 0.0 => fwd += w,
+                s if s < 0.0 => bwd += w,
+                _ => {}
+            }
+        }
+    }
+    if fwd > 0.99 * (fwd + bwd) && fwd > 0.0 {
+        Whirl::Forward
+    } else if bwd > 0.99 * (fwd + bwd) && bwd > 0.0 {
+        Whirl::Backward
+    } else {
+        Whirl::Mixed
+    }
 }
 
 /// Kind of a shape from its energy fractions.
-fn kind_of(f: [f64; 3]) -> ModeKind {
+fn kind_of(f: [f64; 4]) -> ModeKind {
     let (i, v) = f
         .iter()
         .enumerate()
@@ -101,7 +150,12 @@ fn kind_of(f: [f64; 3]) -> ModeKind {
     if v < 0.9 {
         return ModeKind::Coupled;
     }
-    [ModeKind::Lateral, ModeKind::Torsional, ModeKind::Axial][i]
+    [
+        ModeKind::Lateral,
+        ModeKind::Torsional,
+        ModeKind::Axial,
+        ModeKind::Disk,
+    ][i]
 }
 
 /// Whirl of one node from its complex x and y amplitudes: +1 forward, −1 backward, 0 planar.
@@ -179,9 +233,12 @@ pub fn make_mode(
     mdiag: &[f64],
 ) -> Mode {
     normalize_shape(&mut shape);
-    let kind = kind_of(group_fractions(&shape, groups, mdiag));
-    let whirl = match kind {
-        ModeKind::Lateral | ModeKind::Coupled | ModeKind::Blade => whirl_of(&shape, dofs),
+    let fractions = group_fractions(&shape, groups, mdiag);
+    let kind = kind_of(fractions);
+    let nodal_diameters = disk_harmonic(&shape, dofs, mdiag, fractions[3]);
+    let whirl = match (kind, nodal_diameters) {
+        (ModeKind::Disk, Some(n)) => disk_wave(&shape, dofs, n),
+        (ModeKind::Lateral | ModeKind::Coupled | ModeKind::Blade, _) => whirl_of(&shape, dofs),
         _ => Whirl::Mixed,
     };
     let (wn, wd, zeta, logdec) = if rigid {
@@ -206,6 +263,7 @@ pub fn make_mode(
         whirl,
         kind,
         rigid_body: rigid,
+        nodal_diameters,
         shape,
     }
 }

@@ -32,6 +32,8 @@ pub enum DofGroup {
     Torsion,
     /// z.
     Axial,
+    /// A flexible disk's own (ring-element) DOFs.
+    Disk,
 }
 
 impl Dof {
@@ -63,6 +65,21 @@ pub struct DofMap {
     n_shaft_nodes: usize,
     /// Axial position of shaft nodes, m.
     pub node_z: Vec<f64>,
+    /// DOF ranges of the flexible disks' harmonics (after their shaft node's DOFs).
+    pub flexible: Vec<FlexibleRange>,
+}
+
+/// The global DOFs of one harmonic of one flexible disk.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct FlexibleRange {
+    /// Index into `Model::flexible_disks`.
+    pub disk: usize,
+    /// Harmonic (number of nodal diameters).
+    pub n: usize,
+    /// First global index.
+    pub start: usize,
+    /// Number of DOFs.
+    pub len: usize,
 }
 
 impl DofMap {
@@ -87,6 +104,7 @@ impl DofMap {
         order.sort_by_key(|&n| (anchor[n].min(ns.saturating_sub(1)), n >= ns, n));
         let mut index = vec![[None; 6]; max_node];
         let mut n = 0;
+        let mut flexible = Vec::new();
         for &node in &order {
             for d in Dof::ALL {
                 let on = if node < ns {
@@ -94,6 +112,7 @@ impl DofMap {
                         DofGroup::Lateral => model.dofs.lateral,
                         DofGroup::Torsion => model.dofs.torsion,
                         DofGroup::Axial => model.dofs.axial,
+                        DofGroup::Disk => false,
                     }
                 } else {
                     matches!(d, Dof::X | Dof::Y)
@@ -103,6 +122,21 @@ impl DofMap {
                     n += 1;
                 }
             }
+            for (disk, fd) in model.flexible_disks.iter().enumerate() {
+                if fd.node != node || node >= ns {
+                    continue;
+                }
+                for &h in &fd.nodal_diameters {
+                    let len = fd.harmonic_dofs(h);
+                    flexible.push(FlexibleRange {
+                        disk,
+                        n: h,
+                        start: n,
+                        len,
+                    });
+                    n += len;
+                }
+            }
         }
         DofMap {
             index,
@@ -110,6 +144,7 @@ impl DofMap {
             n,
             n_shaft_nodes: ns,
             node_z: model.node_positions(),
+            flexible,
         }
     }
 
@@ -150,9 +185,19 @@ impl DofMap {
         None
     }
 
+    /// The flexible-disk harmonic a global DOF belongs to, if any.
+    pub fn flexible_of(&self, global: usize) -> Option<&FlexibleRange> {
+        self.flexible
+            .iter()
+            .find(|r| (r.start..r.start + r.len).contains(&global))
+    }
+
     /// Group of every global DOF, in equation order.
     pub fn groups(&self) -> Vec<DofGroup> {
         let mut g = vec![DofGroup::Lateral; self.n];
+        for r in &self.flexible {
+            g[r.start..r.start + r.len].fill(DofGroup::Disk);
+        }
         for node in &self.order {
             for d in Dof::ALL {
                 if let Some(i) = self.index[*node][d as usize] {

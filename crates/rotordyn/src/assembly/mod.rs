@@ -3,8 +3,9 @@
 pub mod bladed;
 pub mod bladed_build;
 mod dofs;
+mod flexible;
 pub mod nonlinear_build;
 mod system;
 
-pub use dofs::{Dof, DofGroup, DofMap};
+pub use dofs::{Dof, DofGroup, DofMap, FlexibleRange};
 pub use system::{RotorSystem, SystemMatrices};

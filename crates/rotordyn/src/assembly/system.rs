@@ -44,6 +44,9 @@ pub struct RotorSystem {
     pub c0: Mat<f64>,
     /// Gyroscopic matrix.
     pub g: Mat<f64>,
+    /// Stiffness per Ω² (flexible disks: prestress, spin softening, fixed-frame terms);
+    /// `matrices_at` adds Ω² k2 to the stiffness.
+    pub k2: Mat<f64>,
     bearings: Vec<BearingStamp>,
     drives: Vec<Drive>,
 }
@@ -64,6 +67,8 @@ impl RotorSystem {
         let mut k0 = Mat::<f64>::zeros(n, n);
         let mut g = Mat::<f64>::zeros(n, n);
         let mut c0 = Mat::<f64>::zeros(n, n);
+        let mut k2 = Mat::<f64>::zeros(n, n);
+        super::flexible::add(model, &dofs, [&mut m0, &mut g, &mut k0, &mut k2]);
         for e in &model.shaft {
             let em = shaft_matrices(e);
             let idx = dofs.element(e.node, e.node + 1);
@@ -145,6 +150,7 @@ impl RotorSystem {
             k0,
             c0,
             g,
+            k2,
             bearings,
             drives: model.drives.clone(),
         })
@@ -169,7 +175,11 @@ impl RotorSystem {
     /// without forming the global matrices.
     pub fn block_matrices_at(&self, speed: f64, idx: &[usize]) -> SystemMatrices {
         let sub = |a: &Mat<f64>| Mat::from_fn(idx.len(), idx.len(), |i, j| a[(idx[i], idx[j])]);
-        let (mut m, mut c, mut k) = (sub(&self.m0), sub(&self.c0), sub(&self.k0));
+        let (mut m, mut c) = (sub(&self.m0), sub(&self.c0));
+        let s2 = speed * speed;
+        let mut k = Mat::from_fn(idx.len(), idx.len(), |i, j| {
+            self.k0[(idx[i], idx[j])] + s2 * self.k2[(idx[i], idx[j])]
+        });
         let mut local = vec![usize::MAX; self.n()];
         for (l, &g) in idx.iter().enumerate() {
             local[g] = l;
@@ -208,7 +218,10 @@ impl RotorSystem {
     pub fn diagonals_at(&self, speed: f64) -> (Vec<f64>, Vec<f64>) {
         let n = self.n();
         let mut md: Vec<f64> = (0..n).map(|i| self.m0[(i, i)]).collect();
-        let mut kd: Vec<f64> = (0..n).map(|i| self.k0[(i, i)]).collect();
+        let s2 = speed * speed;
+        let mut kd: Vec<f64> = (0..n)
+            .map(|i| self.k0[(i, i)] + s2 * self.k2[(i, i)])
+            .collect();
         for s in &self.bearings {
             let bc = BearingCoefficients::of(&s.bearing, speed);
             stamp(&bc.k, s.node, s.link, &mut |i, j, v| {
@@ -230,6 +243,9 @@ impl RotorSystem {
         let mut m = self.m0.clone();
         let mut c = self.c0.clone();
         let mut k = self.k0.clone();
+        if self.has_spin_stiffness() {
+            k += speed * speed * &self.k2;
+        }
         self.add_bearings(speed, &mut m, &mut c, &mut k);
         SystemMatrices {
             m,
@@ -255,6 +271,11 @@ impl RotorSystem {
 }
 
 impl RotorSystem {
+    /// True when some stiffness depends on Ω² (a flexible disk is present).
+    pub fn has_spin_stiffness(&self) -> bool {
+        !self.dofs.flexible.is_empty()
+    }
+
     /// The bearing models, in model order.
     pub fn bearing_models(&self) -> impl Iterator<Item = &Bearing> {
         self.bearings.iter().map(|s| &s.bearing)

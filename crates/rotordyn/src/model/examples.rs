@@ -64,6 +64,7 @@ pub fn friswell_5_9_1(elements: usize) -> Model {
         drives: vec![],
         dofs: DofSelection::default(),
         blades: vec![],
+        flexible_disks: vec![],
         nonlinear: Default::default(),
         lumped: None,
     }
@@ -87,6 +88,7 @@ pub fn pinned_beam(length: f64, diameter: f64, elements: usize) -> Model {
         drives: vec![],
         dofs: DofSelection::default(),
         blades: vec![],
+        flexible_disks: vec![],
         nonlinear: Default::default(),
         lumped: None,
     }
@@ -120,6 +122,7 @@ pub fn jeffcott(mass: f64, k: f64, c: f64) -> Model {
             axial: false,
         },
         blades: vec![],
+        flexible_disks: vec![],
         nonlinear: Default::default(),
         lumped: None,
     }
@@ -172,6 +175,7 @@ pub fn brsb() -> Model {
         drives: vec![],
         dofs: DofSelection::default(),
         blades: vec![],
+        flexible_disks: vec![],
         nonlinear: brsb_nonlinear(),
         lumped: Some(LumpedModel {
             m1: 3.0,

@@ -6,6 +6,7 @@
 pub mod blades;
 pub mod drive;
 pub mod examples;
+pub mod flexible_disk;
 pub mod lumped;
 pub mod native;
 pub mod nonlinear;
@@ -267,6 +268,8 @@ pub struct Model {
     pub dofs: DofSelection,
     /// Blade stages on disk nodes.
     pub blades: Vec<blades::BladeSet>,
+    /// Flexible (shell) disks clamped to shaft nodes.
+    pub flexible_disks: Vec<flexible_disk::FlexibleDisk>,
     /// Nonlinear elements (squeeze-film dampers, rub, ball bearings).
     pub nonlinear: nonlinear::NonlinearSpecs,
     /// The paper's lumped blade–rotor–bearing model, when the file describes one instead of

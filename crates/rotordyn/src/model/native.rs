@@ -33,6 +33,8 @@ struct File {
     drive: Vec<super::drive::DriveIn>,
     #[serde(default)]
     blades: Vec<super::blades::BladeSetIn>,
+    #[serde(default)]
+    flexible_disk: Vec<super::flexible_disk::FlexibleDiskIn>,
     lumped: Option<super::lumped::LumpedIn>,
     #[serde(default)]
     sfd: Vec<super::nonlinear::SfdIn>,
@@ -562,6 +564,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         drives: super::drive::parse(&f.drive, origin)?,
         dofs,
         blades: super::blades::parse_sets(&f.blades, origin)?,
+        flexible_disks: super::flexible_disk::parse(&f.flexible_disk, &material, origin)?,
         nonlinear: super::nonlinear::parse(
             &super::nonlinear::NonlinearIn {
                 sfd: f.sfd,

@@ -298,6 +298,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         drives: vec![],
         dofs: DofSelection::default(),
         blades: vec![],
+        flexible_disks: vec![],
         nonlinear: Default::default(),
         lumped: None,
     };

@@ -257,6 +257,7 @@ impl Model {
             non_negative(&loc, "Id", d.id)?;
             non_negative(&loc, "Ip", d.ip)?;
         }
+        super::flexible_disk::validate_nodes(&self.flexible_disks, ns, origin)?;
         for (i, p) in self.point_masses.iter().enumerate() {
             let loc = format!("{origin}: point mass {i} '{}'", p.tag);
             positive(&loc, "mx", p.mx)?;

@@ -21,6 +21,7 @@ pub fn kind_name(k: ModeKind) -> &'static str {
         ModeKind::Torsional => "torsional",
         ModeKind::Axial => "axial",
         ModeKind::Blade => "blade",
+        ModeKind::Disk => "disk",
         ModeKind::Coupled => "coupled",
     }
 }

@@ -1,0 +1,62 @@
+//! Flexible disks in the rotor system: each kept harmonic's fixed-frame ring-element
+//! matrices, with the bore node's fields expressed by the rigid motion of the shaft node
+//! (n = 0: axial z and torsion rz; n = 1: x, y, rx, ry; n ≥ 2: clamped).
+
+use faer::Mat;
+
+use super::dofs::DofMap;
+use crate::elements::flexible_disk::{block_matrices, fixed_frame, rigid_field, Prestress};
+use crate::model::flexible_disk::FlexibleDisk;
+use crate::model::Model;
+
+/// Adds every flexible disk into `[m, g, k0, k2]` (global order).
+pub(super) fn add(model: &Model, dofs: &DofMap, mats: [&mut Mat<f64>; 4]) {
+    let [m, g, k0, k2] = mats;
+    for (k, fd) in model.flexible_disks.iter().enumerate() {
+        let pre = Prestress::centrifugal(&fd.geometry);
+        let node = dofs.node(fd.node);
+        for range in dofs.flexible.iter().filter(|r| r.disk == k) {
+            let n = range.n;
+            let fields = FlexibleDisk::fields(n);
+            let blk = block_matrices(&fd.geometry, fields, &pre);
+            let f = fixed_frame(&blk);
+            let (per, bl) = (fields.per_node(), f.block_len);
+            // Local DOF → (global index, coefficient) list.
+            let mut map: Vec<Vec<(usize, f64)>> = vec![Vec::new(); f.len()];
+            let mut next = range.start;
+            for (l, entry) in map.iter_mut().enumerate() {
+                let (block, local) = (l / bl, l % bl);
+                let (radial, field) = (local / per, local % per);
+                if radial == 0 {
+                    let c = rigid_field(n, block, field, blk.nodes[0]);
+                    for (d, &cd) in c.iter().enumerate() {
+                        if let (true, Some(gi)) = (cd != 0.0, node[d]) {
+                            entry.push((gi, cd));
+                        }
+                    }
+                } else {
+                    entry.push((next, 1.0));
+                    next += 1;
+                }
+            }
+            debug_assert_eq!(next, range.start + range.len);
+            for a in 0..f.len() {
+                for b in 0..f.len() {
+                    let v = [f.m[(a, b)], f.g[(a, b)], f.k0[(a, b)], f.k2[(a, b)]];
+                    if v.iter().all(|x| *x == 0.0) {
+                        continue;
+                    }
+                    for &(i, ci) in &map[a] {
+                        for &(j, cj) in &map[b] {
+                            let c = ci * cj;
+                            m[(i, j)] += c * v[0];
+                            g[(i, j)] += c * v[1];
+                            k0[(i, j)] += c * v[2];
+                            k2[(i, j)] += c * v[3];
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

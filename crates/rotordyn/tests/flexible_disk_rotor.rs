@@ -1,0 +1,209 @@
+//! Flexible disks on a shaft: the stiff-disk limit is the rigid disk, harmonics n ≥ 2 do not
+//! see the shaft, labels (kind `disk`, nodal diameters, wave direction), and the model format.
+
+use faer::Mat;
+use rotordyn::analysis::modal::{modal, ModalOptions, ModeKind, Whirl};
+use rotordyn::assembly::RotorSystem;
+use rotordyn::elements::flexible_disk::{block_matrices, rotating_frame, DiskGeometry, Prestress};
+use rotordyn::linalg::eig::dense_quadratic_eigen;
+use rotordyn::model::examples::friswell_5_9_1;
+use rotordyn::model::flexible_disk::FlexibleDisk;
+use rotordyn::model::{Bearing, Model};
+
+/// Friswell 5.9.1 with its first disk (OD 280, bore 50, width 70 mm) as a flexible disk of
+/// Young's modulus `e` (the shaft's steel otherwise) keeping harmonics `nd`.
+fn with_flexible_disk(e: f64, nd: &[usize]) -> Model {
+    let mut m = friswell_5_9_1(6);
+    let d = m.disks.remove(0);
+    let steel = &m.shaft[0].material;
+    m.flexible_disks.push(FlexibleDisk {
+        node: d.node,
+        geometry: DiskGeometry {
+            profile: vec![(0.025, 0.07), (0.14, 0.07)],
+            e,
+            nu: steel.poisson(),
+            rho: steel.rho,
+            shear_coefficient: 5.0 / 6.0,
+            elements: 6,
+            rim_pull: 0.0,
+        },
+        nodal_diameters: nd.to_vec(),
+        tag: "flexible disk 1".into(),
+    });
+    m
+}
+
+fn lowest(model: &Model, speed: f64, count: usize) -> Vec<f64> {
+    let sys = RotorSystem::assemble(model).unwrap();
+    let r = modal(
+        &sys,
+        speed,
+        &ModalOptions {
+            n_modes: Some(count),
+        },
+    )
+    .unwrap();
+    r.flexible().map(|m| m.natural_frequency_rad_s).collect()
+}
+
+#[test]
+fn stiff_flexible_disk_is_the_rigid_disk() {
+    // The geometry's closed-form m, Id, Ip equal Disk::from_geometry's (same solid of
+    // revolution), and the ring elements' rigid motion reproduces them exactly (element
+    // test); the disk's own flexibility shifts the shaft modes by O((ω/ω_disk)²) ∝ 1/E.
+    // With E ×10 and ×100 the shift must fall ~10× (1/E), and the Richardson limit
+    // E → ∞, f∞ = (10 f₁₀₀ − f₁₀)/9, must equal the rigid-disk model to 1e-6, at rest and at
+    // 4000 rpm (gyroscopic Ip through the fixed-frame n = 1 terms). Stiffer disks are not
+    // used: beyond ×1e3 the first-order eigensolver's rounding (~1e-5 at ×1e3, from
+    // disk frequencies 1e5 above the shaft's) exceeds the physical shift.
+    let rigid = friswell_5_9_1(6);
+    let steel_e = rigid.shaft[0].material.e;
+    let geo = with_flexible_disk(steel_e, &[0, 1]).flexible_disks[0]
+        .geometry
+        .clone();
+    let d = &rigid.disks[0];
+    assert!((geo.mass() - d.mass).abs() < 1e-12 * d.mass);
+    assert!((geo.diametral_inertia() - d.id).abs() < 1e-12 * d.id);
+    assert!((geo.polar_inertia() - d.ip).abs() < 1e-12 * d.ip);
+    for speed in [0.0, 4000.0 * std::f64::consts::PI / 30.0] {
+        let want = lowest(&rigid, speed, 8);
+        let f10 = lowest(&with_flexible_disk(steel_e * 10.0, &[0, 1, 2]), speed, 8);
+        let f100 = lowest(&with_flexible_disk(steel_e * 100.0, &[0, 1, 2]), speed, 8);
+        let rel = |f: &[f64]| -> f64 {
+            want.iter()
+                .zip(f)
+                .map(|(w, g)| ((g - w) / w).abs())
+                .fold(0.0, f64::max)
+        };
+        let lim: Vec<f64> = f10
+            .iter()
+            .zip(&f100)
+            .map(|(a, b)| (10.0 * b - a) / 9.0)
+            .collect();
+        let (e10, e100, elim) = (rel(&f10), rel(&f100), rel(&lim));
+        println!("Ω = {speed:.1} rad/s: rigid {want:?}\n  max relative shift E×10 {e10:.3e}, ×100 {e100:.3e}, limit {elim:.3e}");
+        assert!(
+            e10 / e100 > 5.0 && e10 / e100 < 20.0,
+            "not 1/E: {e10} {e100}"
+        );
+        assert!(elim < 1e-6, "limit {elim}");
+    }
+}
+
+#[test]
+fn higher_harmonics_do_not_see_the_shaft() {
+    // An axisymmetric disk's n ≥ 2 harmonics carry no net force or moment to the bore: their
+    // frequencies must not change when the shaft's bearings are changed a hundredfold
+    // (to 1e-9, eigensolver rounding), they are labelled `disk` with their nodal diameters,
+    // and at speed they split into a forward and a backward wave 2nΩ apart (± nΩ about the
+    // rotating-frame frequency, the Coriolis split of a flat plate being ~(h/a)² small).
+    let speed = 3000.0 * std::f64::consts::PI / 30.0;
+    let soft = with_flexible_disk(211e9, &[2, 3]);
+    let mut stiff = soft.clone();
+    stiff.bearings = vec![
+        Bearing::isotropic(0, 1e8, 0.0, "b1"),
+        Bearing::isotropic(6, 1e8, 0.0, "b2"),
+    ];
+    let disk_modes = |m: &Model| {
+        let sys = RotorSystem::assemble(m).unwrap();
+        let r = modal(&sys, speed, &ModalOptions { n_modes: Some(60) }).unwrap();
+        let mut v: Vec<(f64, Option<usize>, Whirl)> = r
+            .flexible()
+            .filter(|m| m.kind == ModeKind::Disk)
+            .map(|m| (m.natural_frequency_rad_s, m.nodal_diameters, m.whirl))
+            .collect();
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        v
+    };
+    let (a, b) = (disk_modes(&soft), disk_modes(&stiff));
+    println!("disk modes at 3000 rpm: {:?}", &a[..a.len().min(8)]);
+    assert!(
+        a.len() >= 4 && a.len() == b.len(),
+        "{} vs {}",
+        a.len(),
+        b.len()
+    );
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x.0 - y.0).abs() < 1e-9 * x.0, "{x:?} vs {y:?}");
+        assert!(x.1 == Some(2) || x.1 == Some(3), "{x:?}");
+    }
+    // The disk alone, clamped at the bore, in its rotating frame: each system disk mode of
+    // n = 2 is a rotating-frame frequency shifted by ∓2Ω, backward below, forward above.
+    let geo = &soft.flexible_disks[0].geometry;
+    let blk = block_matrices(geo, FlexibleDisk::fields(2), &Prestress::centrifugal(geo));
+    let f = rotating_frame(&blk);
+    let idx: Vec<usize> = (0..f.len()).filter(|i| i % f.block_len >= 3).collect();
+    let sub = |m: &Mat<f64>| Mat::from_fn(idx.len(), idx.len(), |i, j| m[(idx[i], idx[j])]);
+    let d = Mat::from_fn(idx.len(), idx.len(), |i, j| speed * f.g[(idx[i], idx[j])]);
+    let rot = dense_quadratic_eigen(&sub(&f.m), &d, &sub(&f.k_at(speed))).unwrap();
+    let wr: Vec<f64> = rot.values.iter().map(|v| v.im.abs()).collect();
+    for m in a.iter().filter(|m| m.1 == Some(2)).take(4) {
+        let shift = match m.2 {
+            Whirl::Backward => -2.0 * speed,
+            Whirl::Forward => 2.0 * speed,
+            _ => panic!("n = 2 mode without a direction: {m:?}"),
+        };
+        let best = wr
+            .iter()
+            .map(|w| (w + shift - m.0).abs())
+            .fold(f64::INFINITY, f64::min);
+        // Same matrices through the assembly and the clamp: eigensolver rounding, 1e-8.
+        assert!(
+            best < 1e-8 * m.0,
+            "{m:?}: nearest rotating partner off by {best}"
+        );
+    }
+}
+
+#[test]
+fn flexible_disk_reads_from_the_model_file_and_rejects_bad_input() {
+    let base = r#"
+[materials.steel]
+E = 211e9
+G = 81.2e9
+rho = 7810
+[[shaft]]
+length = 0.25
+od = 0.05
+material = "steel"
+[[shaft]]
+length = 0.25
+od = 0.05
+material = "steel"
+[[bearing]]
+node = 0
+kxx = 1e6
+kyy = 1e6
+[[bearing]]
+node = 2
+kxx = 1e6
+kyy = 1e6
+"#;
+    let good = format!(
+        "{base}[[flexible_disk]]\nnode = 1\nmaterial = \"steel\"\nbore_radius = 0.025\nrim_radius = 0.15\nprofile = [[0.025, 0.04], [0.05, 0.01], [0.15, 0.008]]\nelements = 6\nnodal_diameters = [0, 1, 2]\n"
+    );
+    let m = Model::from_toml_str(&good, "good.toml").unwrap();
+    assert_eq!(m.flexible_disks.len(), 1);
+    assert_eq!(m.flexible_disks[0].nodal_diameters, vec![0, 1, 2]);
+    let sys = RotorSystem::assemble(&m).unwrap();
+    let extra: usize = m.flexible_disks[0].extra_dofs();
+    assert_eq!(
+        sys.dofs.flexible.iter().map(|r| r.len).sum::<usize>(),
+        extra
+    );
+    for (bad, field) in [
+        ("rim_radius = 0.15", "rim_radius = 0.02"),
+        ("elements = 6", "elements = 1"),
+        ("nodal_diameters = [0, 1, 2]", "nodal_diameters = []"),
+        ("node = 1\nmaterial", "node = 9\nmaterial"),
+        ("[0.05, 0.01]", "[0.05, -0.01]"),
+        ("material = \"steel\"\nbore", "material = \"brass\"\nbore"),
+    ] {
+        let text = good.replacen(bad, field, 1);
+        let err = Model::from_toml_str(&text, "bad.toml")
+            .unwrap_err()
+            .to_string();
+        println!("{err}");
+        assert!(err.contains("flexible disk 0"), "{err}");
+    }
+}
