@@ -431,3 +431,65 @@ fn rigid_motion_of_the_disk_is_the_rigid_disk() {
         }
     }
 }
+
+#[test]
+fn disk_critical_speed_is_where_the_backward_wave_stands_still() {
+    // At the disk critical speed Ω_c the backward wave ω_r − nΩ is zero: some rotating-frame
+    // frequency must equal nΩ_c (a separate solve, the quadratic eigenproblem with Coriolis
+    // terms in the rotating frame, to 1e-6). Southwell's first-order estimate
+    // Ω_c ≈ ω₀/√(n² − λ) (λ from the exact prestress, no Coriolis) must agree to 2 %: the
+    // neglected O(Ω⁴) and Coriolis terms are of order (λΩ²/ω₀²)² ~ 1e-2 there.
+    use rotordyn::analysis::disk_modal::{critical_speed, rotating_frequencies, travelling_waves};
+    let (b, a, h) = (0.1, 0.2, 4e-3);
+    let geo = uniform(b, a, h, 12);
+    assert_eq!(critical_speed(&geo, 1).unwrap(), None);
+    for n in [2usize, 3, 4] {
+        let wc = critical_speed(&geo, n)
+            .unwrap()
+            .expect("thin disks have one");
+        let wr = rotating_frequencies(&geo, n, wc, 6).unwrap();
+        let nearest = wr
+            .iter()
+            .map(|w| (w - n as f64 * wc).abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(nearest < 1e-6 * wc, "n={n}: Ω_c = {wc}, rotating {wr:?}");
+        // Southwell estimate from the at-rest mode and the exact prestress.
+        let fields = Fields { n, inplane: false };
+        let ex = block_matrices(
+            &geo,
+            fields,
+            &Prestress::from_stress(&geo, exact_stress(b, a)),
+        );
+        let idx: Vec<usize> = (3..ex.len()).collect();
+        let e = undamped_symmetric_eigen(&sub(&ex.ke, &idx), &sub(&ex.m, &idx)).unwrap();
+        let j = (0..e.values.len())
+            .filter(|&j| e.values[j].im > 0.0)
+            .max_by(|&p, &q| e.values[p].im.total_cmp(&e.values[q].im))
+            .unwrap();
+        let w0 = 1.0 / e.values[j].im;
+        let phi: Vec<f64> = (0..idx.len()).map(|i| e.vectors[(i, j)].re).collect();
+        let quad = |m: &Mat<f64>| -> f64 {
+            let m = sub(m, &idx);
+            (0..phi.len())
+                .map(|i| {
+                    (0..phi.len())
+                        .map(|k| phi[i] * m[(i, k)] * phi[k])
+                        .sum::<f64>()
+                })
+                .sum()
+        };
+        let lambda = (quad(&ex.ksigma) + quad(&ex.ksoft)) / quad(&ex.m);
+        let southwell = w0 / ((n * n) as f64 - lambda).sqrt();
+        let waves = travelling_waves(&geo, n, 0.5 * wc, 1).unwrap();
+        println!(
+            "n={n}: Ω_c = {wc:.1} rad/s, Southwell {southwell:.1}; at Ω_c/2: {:?}",
+            waves[0]
+        );
+        assert!(
+            (wc - southwell).abs() < 0.02 * southwell,
+            "n={n}: {wc} vs {southwell}"
+        );
+        // Below Ω_c the backward wave still runs backward (positive frequency).
+        assert!(waves[0].backward_rad_s > 0.0);
+    }
+}

@@ -7,6 +7,7 @@ pub mod bladed_campbell;
 pub mod bladed_modal;
 pub mod campbell;
 pub mod coleman;
+pub mod disk_modal;
 pub mod floquet;
 pub mod modal;
 pub mod signal;
