@@ -207,3 +207,52 @@ kyy = 1e6
         assert!(err.contains("flexible disk 0"), "{err}");
     }
 }
+
+#[test]
+fn campbell_lists_the_disk_critical_speed() {
+    // A thin disk (h/a = 0.02) on the shaft: the Campbell result lists the speed where its
+    // n = 2 backward wave stands still, equal to the disk-alone value (same matrices through
+    // the assembly: 1e-9), and only when the sweep reaches it. Near it the lowest disk mode's
+    // fixed-frame frequency must be small (below 10 % of its value at rest) — the wave
+    // really slows down to zero.
+    use rotordyn::analysis::campbell::{campbell, CampbellOptions};
+    use rotordyn::analysis::disk_modal::critical_speed;
+    let mut m = with_flexible_disk(211e9, &[2]);
+    m.flexible_disks[0].geometry.profile = vec![(0.025, 0.004), (0.2, 0.004)];
+    let geo = m.flexible_disks[0].geometry.clone();
+    let wc = critical_speed(&geo, 2).unwrap().unwrap();
+    let sys = RotorSystem::assemble(&m).unwrap();
+    let opts = CampbellOptions {
+        n_modes: 6,
+        orders: vec![1.0],
+        refine: false,
+    };
+    let speeds: Vec<f64> = (0..=12).map(|i| i as f64 * 0.1 * wc).collect();
+    let r = campbell(&sys, &speeds, &opts).unwrap();
+    assert_eq!(
+        r.disk_critical_speeds.len(),
+        1,
+        "{:?}",
+        r.disk_critical_speeds
+    );
+    let c = &r.disk_critical_speeds[0];
+    assert_eq!(c.nodal_diameters, 2);
+    assert!(
+        (c.speed_rad_s - wc).abs() < 1e-9 * wc,
+        "{} vs {wc}",
+        c.speed_rad_s
+    );
+    let short = campbell(&sys, &speeds[..5], &opts).unwrap();
+    assert!(short.disk_critical_speeds.is_empty());
+    let lowest_disk = |w: f64| {
+        modal(&sys, w, &ModalOptions { n_modes: Some(20) })
+            .unwrap()
+            .flexible()
+            .filter(|m| m.kind == ModeKind::Disk)
+            .map(|m| m.natural_frequency_rad_s)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (at_rest, near) = (lowest_disk(0.0), lowest_disk(0.99 * wc));
+    println!("Ω_c = {wc:.1} rad/s; lowest disk mode {at_rest:.1} at rest, {near:.1} at 0.99 Ω_c");
+    assert!(near < 0.1 * at_rest);
+}

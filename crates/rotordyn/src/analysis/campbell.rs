@@ -78,6 +78,9 @@ pub struct CampbellResult {
     pub modes: Vec<ModeTrack>,
     /// Critical speeds for the requested orders, sorted by speed.
     pub critical_speeds: Vec<CriticalSpeed>,
+    /// Flexible-disk critical speeds in the speed range (a backward wave of n ≥ 2 nodal
+    /// diameters at zero frequency in the fixed frame), sorted by speed.
+    pub disk_critical_speeds: Vec<super::disk_modal::DiskCriticalSpeed>,
 }
 
 /// Modal assurance criterion of two complex shapes.
@@ -257,10 +260,20 @@ pub fn campbell_with_progress(
     for tr in &mut tracks {
         tr.min_mac = (tr.min_mac * 1e6).round() / 1e6;
     }
+    let (lo, hi) = speeds
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &w| {
+            (a.min(w), b.max(w))
+        });
+    let disk_critical_speeds = super::disk_modal::system_disk_critical_speeds(sys)?
+        .into_iter()
+        .filter(|c| c.speed_rad_s >= lo && c.speed_rad_s <= hi)
+        .collect();
     Ok(CampbellResult {
         speeds_rad_s: speeds.to_vec(),
         modes: tracks,
         critical_speeds: crit,
+        disk_critical_speeds,
     })
 }
 

@@ -145,3 +145,36 @@ pub fn disk_critical_speeds(model: &Model) -> Result<Vec<DiskCriticalSpeed>> {
     out.sort_by(|a, b| a.speed_rad_s.total_cmp(&b.speed_rad_s));
     Ok(out)
 }
+
+/// Disk critical speeds of an assembled system: for every flexible-disk harmonic n ≥ 2 (which
+/// no shaft DOF touches) the speed where its fixed-frame stiffness block turns singular.
+pub fn system_disk_critical_speeds(
+    sys: &crate::assembly::RotorSystem,
+) -> Result<Vec<DiskCriticalSpeed>> {
+    let mut out = Vec::new();
+    for r in sys.dofs.flexible.iter().filter(|r| r.n >= 2) {
+        // The pair's stiffness is I⊗K: block 1 (the first half) suffices.
+        let half = r.len / 2;
+        let idx: Vec<usize> = (r.start..r.start + half).collect();
+        let k0 = Mat::from_fn(half, half, |i, j| sys.k0[(idx[i], idx[j])]);
+        let k2 = Mat::from_fn(half, half, |i, j| -sys.k2[(idx[i], idx[j])]);
+        let e = undamped_symmetric_eigen(&k0, &k2).ok_or_else(|| {
+            Error::Numerical("disk critical speed: elastic stiffness not positive definite".into())
+        })?;
+        let mu_max = e
+            .values
+            .iter()
+            .filter(|v| v.im > 0.0)
+            .map(|v| v.im * v.im)
+            .fold(0.0, f64::max);
+        if mu_max > 0.0 {
+            out.push(DiskCriticalSpeed {
+                disk: format!("flexible disk {}", r.disk),
+                nodal_diameters: r.n,
+                speed_rad_s: 1.0 / mu_max.sqrt(),
+            });
+        }
+    }
+    out.sort_by(|a, b| a.speed_rad_s.total_cmp(&b.speed_rad_s));
+    Ok(out)
+}
