@@ -256,3 +256,25 @@ fn campbell_lists_the_disk_critical_speed() {
     println!("Ω_c = {wc:.1} rad/s; lowest disk mode {at_rest:.1} at rest, {near:.1} at 0.99 Ω_c");
     assert!(near < 0.1 * at_rest);
 }
+
+#[test]
+fn flexible_disk_built_in_rust_is_validated() {
+    // Models built in code skip the file parser; Model::validate must still name the disk,
+    // the field and the value instead of panicking in the mesh.
+    let cases: [(fn(&mut FlexibleDisk), &str); 4] = [
+        (|d| d.geometry.profile.truncate(1), "profile"),
+        (|d| d.geometry.elements = 0, "elements"),
+        (|d| d.nodal_diameters = vec![3, 2], "nodal_diameters"),
+        (|d| d.geometry.nu = 0.7, "nu"),
+    ];
+    for (spoil, field) in cases {
+        let mut m = with_flexible_disk(211e9, &[0, 1]);
+        spoil(&mut m.flexible_disks[0]);
+        let err = m.validate("code").unwrap_err().to_string();
+        println!("{err}");
+        assert!(
+            err.contains("flexible disk 0") && err.contains(field),
+            "{err}"
+        );
+    }
+}

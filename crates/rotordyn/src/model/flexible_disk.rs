@@ -38,6 +38,95 @@ impl FlexibleDisk {
         blocks * nodes * Self::fields(n).per_node()
     }
 
+    /// Checks the geometry, material and harmonics (also for disks built in Rust).
+    pub fn check(&self, loc: &str) -> Result<()> {
+        let g = &self.geometry;
+        let p = &g.profile;
+        if p.len() < 2 {
+            return Err(invalid(
+                loc,
+                "profile",
+                p.len(),
+                "needs at least two [r, h] points",
+            ));
+        }
+        positive(loc, "bore_radius", p[0].0)?;
+        for (k, &(r, h)) in p.iter().enumerate() {
+            positive(loc, &format!("profile[{k}] thickness"), h)?;
+            if k > 0 && !(r > p[k - 1].0 && r.is_finite()) {
+                return Err(invalid(
+                    loc,
+                    &format!("profile[{k}] radius"),
+                    r,
+                    "radii must increase strictly",
+                ));
+            }
+        }
+        positive(loc, "E", g.e)?;
+        positive(loc, "rho", g.rho)?;
+        if !(g.nu > -1.0 && g.nu < 0.5) {
+            return Err(invalid(
+                loc,
+                "nu",
+                g.nu,
+                "must be a Poisson's ratio in (−1, 0.5)",
+            ));
+        }
+        if g.elements < p.len() - 1 || g.elements > 200 {
+            return Err(invalid(
+                loc,
+                "elements",
+                g.elements,
+                &format!(
+                    "must be between the number of profile segments ({}) and 200",
+                    p.len() - 1
+                ),
+            ));
+        }
+        if !(g.shear_coefficient > 0.0 && g.shear_coefficient <= 1.0) {
+            return Err(invalid(
+                loc,
+                "shear_coefficient",
+                g.shear_coefficient,
+                "must be in (0, 1]",
+            ));
+        }
+        if !(g.rim_pull >= 0.0 && g.rim_pull.is_finite()) {
+            return Err(invalid(
+                loc,
+                "blade_mass × blade_radius",
+                g.rim_pull,
+                "must be zero or positive",
+            ));
+        }
+        let nd = &self.nodal_diameters;
+        if nd.is_empty() {
+            return Err(invalid(
+                loc,
+                "nodal_diameters",
+                "[]",
+                "keep at least one harmonic",
+            ));
+        }
+        if let Some(&big) = nd.iter().find(|&&n| n > MAX_NODAL_DIAMETERS) {
+            return Err(invalid(
+                loc,
+                "nodal_diameters",
+                big,
+                &format!("must be at most {MAX_NODAL_DIAMETERS}"),
+            ));
+        }
+        if nd.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(invalid(
+                loc,
+                "nodal_diameters",
+                format!("{nd:?}"),
+                "must be sorted and distinct",
+            ));
+        }
+        Ok(())
+    }
+
     /// DOFs the disk adds in all.
     pub fn extra_dofs(&self) -> usize {
         self.nodal_diameters
@@ -219,11 +308,12 @@ pub(super) fn parse(
     Ok(out)
 }
 
-/// Checks that every flexible disk sits on one of the `ns` shaft nodes.
+/// Checks every flexible disk and that it sits on one of the `ns` shaft nodes.
 pub(super) fn validate_nodes(disks: &[FlexibleDisk], ns: usize, origin: &str) -> Result<()> {
     for (i, d) in disks.iter().enumerate() {
+        let loc = format!("{origin}: flexible disk {i} '{}'", d.tag);
+        d.check(&loc)?;
         if d.node >= ns {
-            let loc = format!("{origin}: flexible disk {i} '{}'", d.tag);
             return Err(Error::invalid(
                 &loc,
                 "node",

@@ -47,9 +47,8 @@ impl FrameMatrices {
     }
 }
 
-fn pair(n: usize, l: usize, diag: &Mat<f64>, off: &Mat<f64>) -> Mat<f64> {
-    // I⊗diag + J⊗off.
-    let _ = n;
+/// I⊗diag + J⊗off for blocks of size l.
+fn pair(l: usize, diag: &Mat<f64>, off: &Mat<f64>) -> Mat<f64> {
     Mat::from_fn(2 * l, 2 * l, |i, j| {
         let (bi, bj) = (i / l, j / l);
         let (a, b) = (i % l, j % l);
@@ -86,10 +85,10 @@ fn build(blk: &BlockMatrices, fixed: bool) -> FrameMatrices {
     FrameMatrices {
         n,
         block_len: l,
-        m: pair(n, l, &blk.m, &zero),
-        g: pair(n, l, &zero, &goff),
-        k0: pair(n, l, &blk.ke, &zero),
-        k2: pair(n, l, &k2, &zero),
+        m: pair(l, &blk.m, &zero),
+        g: pair(l, &zero, &goff),
+        k0: pair(l, &blk.ke, &zero),
+        k2: pair(l, &k2, &zero),
     }
 }
 
