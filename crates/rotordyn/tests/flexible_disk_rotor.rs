@@ -261,7 +261,8 @@ fn campbell_lists_the_disk_critical_speed() {
 fn flexible_disk_built_in_rust_is_validated() {
     // Models built in code skip the file parser; Model::validate must still name the disk,
     // the field and the value instead of panicking in the mesh.
-    let cases: [(fn(&mut FlexibleDisk), &str); 4] = [
+    type Spoil = fn(&mut FlexibleDisk);
+    let cases: [(Spoil, &str); 4] = [
         (|d| d.geometry.profile.truncate(1), "profile"),
         (|d| d.geometry.elements = 0, "elements"),
         (|d| d.nodal_diameters = vec![3, 2], "nodal_diameters"),

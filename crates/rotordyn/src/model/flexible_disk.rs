@@ -1,5 +1,7 @@
 //! Flexible (shell) disks on shaft nodes: the `[[flexible_disk]]` tables of the native format
 //! (docs/model-format.md) and their checks.
+// Negated comparisons are deliberate: `!(x > 0.0)` also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use serde::Deserialize;
 

@@ -72,7 +72,7 @@ pub fn i(n: usize, x: f64) -> f64 {
 
 /// Modified Bessel function of the second kind K_n(x), x > 0.
 pub fn k(n: usize, x: f64) -> f64 {
-    let sign = if n % 2 == 0 { 1.0 } else { -1.0 };
+    let sign = if n.is_multiple_of(2) { 1.0 } else { -1.0 };
     -sign * (0.5 * x).ln() * i(n, x)
         + 0.5 * finite(n, x, -1.0)
         + sign * 0.5 * digamma_series(n, x, 1.0)

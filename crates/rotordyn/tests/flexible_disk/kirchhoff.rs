@@ -41,10 +41,11 @@ fn det4(m: &[[f64; 4]; 4]) -> f64 {
             det = -det;
         }
         det *= a[c][c];
-        for i in c + 1..4 {
-            let f = a[i][c] / a[c][c];
-            for j in c..4 {
-                a[i][j] -= f * a[c][j];
+        let pivot = a[c];
+        for row in a.iter_mut().skip(c + 1) {
+            let f = row[c] / pivot[c];
+            for (x, p) in row.iter_mut().zip(pivot.iter()).skip(c) {
+                *x -= f * p;
             }
         }
     }
