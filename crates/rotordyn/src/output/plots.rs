@@ -276,6 +276,7 @@ mod tests {
                 track(Whirl::Forward, vec![300.0, 320.0, f64::NAN]),
                 track(Whirl::Mixed, vec![250.0, 250.0, 250.0]),
             ],
+            disk_critical_speeds: vec![],
             critical_speeds: vec![CriticalSpeed {
                 order: 1.0,
                 speed_rad_s: 90.0,
@@ -313,6 +314,7 @@ mod tests {
             speeds_rad_s: vec![],
             modes: vec![],
             critical_speeds: vec![],
+            disk_critical_speeds: vec![],
         };
         check_xml(&campbell_svg(&c, &[1.0], SpeedAxis::Rpm)).unwrap();
     }
