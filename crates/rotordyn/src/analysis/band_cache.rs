@@ -63,8 +63,9 @@ pub(crate) struct BlockBands {
     pub idx: Vec<usize>,
     /// Global index → position in the block (usize::MAX outside).
     local: Vec<usize>,
-    /// M, C, G, K without bearings, on a band that also holds the bearing entries.
-    parts: [BandMatrix<f64>; 4],
+    /// M, C, G, K and K₂ (stiffness per Ω², flexible disks) without bearings, on a band that
+    /// also holds the bearing entries.
+    parts: [BandMatrix<f64>; 5],
 }
 
 impl BlockBands {
@@ -74,7 +75,7 @@ impl BlockBands {
         for (l, &g) in idx.iter().enumerate() {
             local[g] = l;
         }
-        let globals = [&sys.m0, &sys.c0, &sys.g, &sys.k0].map(|a| a.band());
+        let globals = [&sys.m0, &sys.c0, &sys.g, &sys.k0, &sys.k2].map(|a| a.band());
         let (mut kl, mut ku) = (0, 0);
         let visit = |f: &mut dyn FnMut(usize, usize, usize, f64)| {
             for (p, b) in globals.iter().enumerate() {
@@ -118,10 +119,14 @@ impl BlockBands {
     /// M, D = C + ΩG and K of the block at `speed`, banded; `None` when a bearing entry
     /// falls outside the band (a speed whose bearing pattern was not seen by `new`).
     pub fn at(&self, sys: &RotorSystem, speed: f64) -> Option<BandSystem> {
-        let [m0, c0, g, k0] = &self.parts;
+        let [m0, c0, g, k0, k2] = &self.parts;
         let (mut m, mut d, mut k) = (m0.clone(), c0.clone(), k0.clone());
         for (di, gi) in d.data.iter_mut().zip(&g.data) {
             *di += speed * gi;
+        }
+        let s2 = speed * speed;
+        for (ki, k2i) in k.data.iter_mut().zip(&k2.data) {
+            *ki += s2 * k2i;
         }
         let mut inside = true;
         sys.for_each_bearing_entry(speed, |kind, i, j, v| {
@@ -146,10 +151,11 @@ impl BlockBands {
     /// Dense M, D, K of the block at `speed` (for small blocks).
     pub fn dense_at(&self, sys: &RotorSystem, speed: f64) -> [Mat<f64>; 3] {
         let nb = self.len();
-        let [m0, c0, g, k0] = &self.parts;
+        let [m0, c0, g, k0, k2] = &self.parts;
         let mut m = m0.to_dense();
         let mut d = Mat::from_fn(nb, nb, |i, j| c0.get(i, j) + speed * g.get(i, j));
-        let mut k = k0.to_dense();
+        let s2 = speed * speed;
+        let mut k = Mat::from_fn(nb, nb, |i, j| k0.get(i, j) + s2 * k2.get(i, j));
         sys.for_each_bearing_entry(speed, |kind, i, j, v| {
             let (i, j) = (self.local[i], self.local[j]);
             if i == usize::MAX || j == usize::MAX {
@@ -165,9 +171,12 @@ impl BlockBands {
     }
 
     /// True when nothing in the block depends on speed between `lo` and `hi`: no gyroscopic
-    /// entries, and the same bearing entries at both ends.
+    /// or spin-stiffness entries, and the same bearing entries at both ends.
     pub fn is_constant(&self, sys: &RotorSystem, lo: f64, hi: f64) -> bool {
-        if self.parts[2].data.iter().any(|v| *v != 0.0) {
+        if [2, 4]
+            .iter()
+            .any(|&p| self.parts[p].data.iter().any(|v| *v != 0.0))
+        {
             return false;
         }
         let entries = |w: f64| {

@@ -50,6 +50,9 @@ pub struct RotorSystem {
     pub c0: LazyDense,
     /// Gyroscopic matrix.
     pub g: LazyDense,
+    /// Stiffness per Ω² (flexible disks: prestress, spin softening, fixed-frame terms);
+    /// `matrices_at` adds Ω² k2 to the stiffness.
+    pub k2: LazyDense,
     bearings: Vec<BearingStamp>,
     drives: Vec<Drive>,
 }
@@ -71,6 +74,8 @@ impl RotorSystem {
         let mut k0 = Band(BandMatrix::<f64>::zeros(n, w, w));
         let mut g = Band(BandMatrix::<f64>::zeros(n, w, w));
         let mut c0 = Band(BandMatrix::<f64>::zeros(n, w, w));
+        let mut k2 = Band(BandMatrix::<f64>::zeros(n, w, w));
+        super::flexible::add(model, &dofs, [&mut m0, &mut g, &mut k0, &mut k2]);
         for e in &model.shaft {
             let em = shaft_matrices(e);
             let idx = dofs.element(e.node, e.node + 1);
@@ -172,6 +177,7 @@ impl RotorSystem {
             k0: LazyDense::new(k0.0),
             c0: LazyDense::new(c0.0),
             g: LazyDense::new(g.0),
+            k2: LazyDense::new(k2.0),
             bearings,
             drives: model.drives.clone(),
         })
@@ -196,7 +202,11 @@ impl RotorSystem {
     /// without forming the global matrices.
     pub fn block_matrices_at(&self, speed: f64, idx: &[usize]) -> SystemMatrices {
         let sub = |a: &LazyDense| Mat::from_fn(idx.len(), idx.len(), |i, j| a.at(idx[i], idx[j]));
-        let (mut m, mut c, mut k) = (sub(&self.m0), sub(&self.c0), sub(&self.k0));
+        let (mut m, mut c) = (sub(&self.m0), sub(&self.c0));
+        let s2 = speed * speed;
+        let mut k = Mat::from_fn(idx.len(), idx.len(), |i, j| {
+            self.k0.at(idx[i], idx[j]) + s2 * self.k2.at(idx[i], idx[j])
+        });
         let mut local = vec![usize::MAX; self.n()];
         for (l, &g) in idx.iter().enumerate() {
             local[g] = l;
@@ -235,7 +245,10 @@ impl RotorSystem {
     pub fn diagonals_at(&self, speed: f64) -> (Vec<f64>, Vec<f64>) {
         let n = self.n();
         let mut md: Vec<f64> = (0..n).map(|i| self.m0.at(i, i)).collect();
-        let mut kd: Vec<f64> = (0..n).map(|i| self.k0.at(i, i)).collect();
+        let s2 = speed * speed;
+        let mut kd: Vec<f64> = (0..n)
+            .map(|i| self.k0.at(i, i) + s2 * self.k2.at(i, i))
+            .collect();
         for s in &self.bearings {
             let bc = BearingCoefficients::of(&s.bearing, speed);
             stamp(&bc.k, s.node, s.link, &mut |i, j, v| {
@@ -257,6 +270,9 @@ impl RotorSystem {
         let mut m = (*self.m0).clone();
         let mut c = (*self.c0).clone();
         let mut k = (*self.k0).clone();
+        if self.has_spin_stiffness() {
+            k += speed * speed * &*self.k2;
+        }
         self.add_bearings(speed, &mut m, &mut c, &mut k);
         SystemMatrices {
             m,
@@ -290,6 +306,11 @@ impl RotorSystem {
         self.bearing_models()
             .filter_map(|b| b.out_of_table(lo).or_else(|| b.out_of_table(hi)))
             .collect()
+    }
+
+    /// True when some stiffness depends on Ω² (a flexible disk is present).
+    pub fn has_spin_stiffness(&self) -> bool {
+        !self.dofs.flexible.is_empty()
     }
 
     /// The bearing models, in model order.
@@ -326,6 +347,7 @@ impl Clone for RotorSystem {
             k0: self.k0.duplicate(),
             c0: self.c0.duplicate(),
             g: self.g.duplicate(),
+            k2: self.k2.duplicate(),
             bearings: self.bearings.clone(),
             drives: self.drives.clone(),
         }
@@ -373,6 +395,12 @@ fn structure_bandwidth(model: &Model, dofs: &DofMap) -> usize {
     }
     for node in 0..dofs.n_nodes() {
         w = w.max(spread(&dofs.node(node)));
+    }
+    // A flexible disk's harmonics couple its DOFs to the shaft node's rigid motion.
+    for fd in &dofs.flexible {
+        let node = dofs.node(model.flexible_disks[fd.disk].node);
+        let lo = node.iter().flatten().copied().min().unwrap_or(fd.start);
+        w = w.max(fd.start + fd.len - 1 - lo.min(fd.start));
     }
     w
 }

@@ -11,6 +11,7 @@ pub mod contact;
 pub mod cubic_spring;
 pub mod disk;
 pub mod drive;
+pub mod flexible_disk;
 pub mod nonlinear;
 pub mod quadrature;
 pub mod rub;

@@ -30,6 +30,8 @@ pub enum DofGroup {
     Torsion,
     /// z.
     Axial,
+    /// A flexible disk's own (ring-element) DOFs.
+    Disk,
 }
 
 impl Dof {

@@ -36,6 +36,8 @@ struct File {
     drive: Vec<super::drive::DriveIn>,
     #[serde(default)]
     blades: Vec<super::blades::BladeSetIn>,
+    #[serde(default)]
+    flexible_disk: Vec<super::flexible_disk::FlexibleDiskIn>,
     lumped: Option<super::lumped::LumpedIn>,
     #[serde(default)]
     cubic_spring: Vec<super::nonlinear::CubicSpringIn>,
@@ -578,6 +580,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Model> {
         drives: super::drive::parse(&f.drive, origin)?,
         dofs,
         blades: super::blades::parse_sets(&f.blades, origin)?,
+        flexible_disks: super::flexible_disk::parse(&f.flexible_disk, &material, origin)?,
         nonlinear: super::nonlinear::parse(
             &super::nonlinear::NonlinearIn {
                 cubic_spring: f.cubic_spring,

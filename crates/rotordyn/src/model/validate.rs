@@ -270,6 +270,7 @@ impl Model {
             non_negative(&loc, "Id", d.id)?;
             non_negative(&loc, "Ip", d.ip)?;
         }
+        super::flexible_disk::validate_nodes(&self.flexible_disks, ns, origin)?;
         for (i, p) in self.point_masses.iter().enumerate() {
             let loc = format!("{origin}: point mass {i} '{}'", p.tag);
             positive(&loc, "mx", p.mx)?;
@@ -318,6 +319,7 @@ fn check_single_form(model: &Model, origin: &str) -> Result<()> {
     let fe_tables: Vec<&str> = [
         ("[[shaft]]", !model.shaft.is_empty()),
         ("[[disk]]", !model.disks.is_empty()),
+        ("[[flexible_disk]]", !model.flexible_disks.is_empty()),
         ("[[point_mass]]", !model.point_masses.is_empty()),
         ("[[bearing]]", !model.bearings.is_empty()),
         ("[[drive]]", !model.drives.is_empty()),

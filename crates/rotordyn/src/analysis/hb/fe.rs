@@ -91,6 +91,14 @@ impl FeHb {
         exc: &FeExcitation,
         nodes: &[usize],
     ) -> Result<FeHb> {
+        if sys.has_spin_stiffness() {
+            return Err(Error::Argument(
+                "harmonic balance: the rotor has flexible disks, whose speed-dependent (Ω²) \
+                 stiffness harmonic balance does not include yet; model the disks as rigid \
+                 [[disk]] tables for this analysis"
+                    .into(),
+            ));
+        }
         let n = sys.n();
         let mut seeds: Vec<usize> = Vec::new();
         for e in &nl {

@@ -27,6 +27,7 @@ pub struct DynamicStiffness<'a> {
     c0: Vec<f64>,
     k0: Vec<f64>,
     g: Vec<f64>,
+    k2: Vec<f64>,
     bearings: Vec<Stamped<'a>>,
 }
 
@@ -94,9 +95,10 @@ impl<'a> DynamicStiffness<'a> {
             }
         };
         let (m0, c0, k0, g) = (sub(&sys.m0), sub(&sys.c0), sub(&sys.k0), sub(&sys.g));
+        let k2 = sub(&sys.k2);
         let mut bearings = Vec::new();
         let (mut kl, mut ku) = (0usize, 0usize);
-        for m in [&m0, &c0, &k0, &g] {
+        for m in [&m0, &c0, &k0, &g, &k2] {
             let (l, u) = bandwidths(m);
             kl = kl.max(l);
             ku = ku.max(u);
@@ -140,6 +142,7 @@ impl<'a> DynamicStiffness<'a> {
             c0: band(&c0)?,
             k0: band(&k0)?,
             g: band(&g)?,
+            k2: band(&k2)?,
             bearings,
         })
     }
@@ -159,16 +162,17 @@ impl<'a> DynamicStiffness<'a> {
         BandMatrix::zeros(self.n, self.kl, self.ku)
     }
 
-    /// Writes K(Ω) − ω² M(Ω) + iω (C(Ω) + Ω G) into `a` (bearings evaluated at rotor speed Ω).
+    /// Writes K(Ω) + Ω²K₂ − ω² M(Ω) + iω (C(Ω) + Ω G) into `a` (bearings evaluated at rotor speed Ω).
     pub fn fill(&self, rotor_speed: f64, omega: f64, a: &mut BandMatrix<c64>) {
         if a.n != self.n || a.kl != self.kl || a.ku != self.ku {
             *a = self.workspace();
         }
         let w2 = omega * omega;
         let wo = omega * rotor_speed;
+        let s2 = rotor_speed * rotor_speed;
         for (i, v) in a.data.iter_mut().enumerate() {
             *v = c64::new(
-                self.k0[i] - w2 * self.m0[i],
+                self.k0[i] + s2 * self.k2[i] - w2 * self.m0[i],
                 omega * self.c0[i] + wo * self.g[i],
             );
         }

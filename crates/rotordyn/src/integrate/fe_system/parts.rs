@@ -62,6 +62,14 @@ pub(crate) struct LinearParts {
 impl LinearParts {
     /// The full finite-element rotor.
     pub(crate) fn of(sys: &RotorSystem) -> Result<LinearParts> {
+        if sys.has_spin_stiffness() {
+            return Err(Error::Argument(
+                "transient: the rotor has flexible disks, whose speed-dependent (Ω²) stiffness \
+                 the time integration does not include yet; model the disks as rigid [[disk]] \
+                 tables for this analysis"
+                    .into(),
+            ));
+        }
         let n = sys.n();
         let dofs = &sys.dofs;
         let mut bearings = Vec::new();
