@@ -49,7 +49,8 @@ pub fn example(name: &str, output: Option<&Path>) -> Result<()> {
     let text = match name {
         "friswell" | "friswell_5_9_1" => examples::FRISWELL_TOML,
         "brsb" => examples::BRSB_TOML,
-        other => bail!("unknown example '{other}'; available: friswell, brsb"),
+        "fan" | "fan_disk" => examples::FAN_DISK_TOML,
+        other => bail!("unknown example '{other}'; available: friswell, brsb, fan"),
     };
     match output {
         Some(p) => rotordyn::output::atomic::write(p, text.as_bytes())?,

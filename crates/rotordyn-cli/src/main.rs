@@ -61,9 +61,9 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "rotordyn-demo")]
         out: PathBuf,
     },
-    /// Write a built-in example model file (friswell, brsb).
+    /// Write a built-in example model file (friswell, brsb, fan: a flexible fan disk).
     Example {
-        /// Example name: friswell, brsb.
+        /// Example name: friswell, brsb, fan.
         name: String,
         /// Output file (default: stdout).
         #[arg(short, long)]

@@ -279,3 +279,39 @@ fn flexible_disk_built_in_rust_is_validated() {
         );
     }
 }
+
+/// The fan disk's speed-dependent stiffness Ω²K₂ (prestress and spin softening) is in the
+/// forced response: dropping it moves the 3000 rpm unbalance response near the forward
+/// critical speed by far more than the tolerances of the tests that compare `unbalance`,
+/// `transient` and `hb` on this rotor (1e-3, 1e-4; tests/cli_flexible_disk.rs), so those
+/// agreements would fail if one of the three left K₂ out.
+#[test]
+fn spin_stiffness_moves_the_unbalance_response() {
+    use rotordyn::analysis::unbalance::{unbalance_response, Probe, UnbalanceOptions};
+    use rotordyn::assembly::LazyDense;
+    use rotordyn::linalg::band::BandMatrix;
+    use rotordyn::model::examples::FAN_DISK_TOML;
+    use rotordyn::model::loads::Unbalance;
+    let model = Model::from_toml_str(FAN_DISK_TOML, "fan_disk.toml").unwrap();
+    let mut sys = RotorSystem::assemble(&model).unwrap();
+    let opts = UnbalanceOptions {
+        unbalances: vec![Unbalance {
+            node: 4,
+            magnitude_kg_m: 1e-4,
+            phase_deg: 0.0,
+        }],
+        speeds: vec![3000.0 * std::f64::consts::PI / 30.0],
+        probes: vec![Probe {
+            node: 4,
+            angle_deg: 0.0,
+        }],
+        shape_speed: None,
+    };
+    let with = unbalance_response(&sys, &opts).unwrap().probes[0].amplitude_m_0pk[0];
+    let n = sys.n();
+    sys.k2 = LazyDense::new(BandMatrix::zeros(n, 0, 0));
+    let without = unbalance_response(&sys, &opts).unwrap().probes[0].amplitude_m_0pk[0];
+    let change = (with / without - 1.0).abs();
+    eprintln!("K2 effect at 3000 rpm: {with:e} m with, {without:e} m without ({change:e})");
+    assert!(change > 1e-2, "Ω²K₂ changes the response by only {change:e}");
+}

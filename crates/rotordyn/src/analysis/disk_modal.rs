@@ -156,8 +156,8 @@ pub fn system_disk_critical_speeds(
         // The pair's stiffness is I⊗K: block 1 (the first half) suffices.
         let half = r.len / 2;
         let idx: Vec<usize> = (r.start..r.start + half).collect();
-        let k0 = Mat::from_fn(half, half, |i, j| sys.k0[(idx[i], idx[j])]);
-        let k2 = Mat::from_fn(half, half, |i, j| -sys.k2[(idx[i], idx[j])]);
+        let k0 = Mat::from_fn(half, half, |i, j| sys.k0.at(idx[i], idx[j]));
+        let k2 = Mat::from_fn(half, half, |i, j| -sys.k2.at(idx[i], idx[j]));
         let e = undamped_symmetric_eigen(&k0, &k2).ok_or_else(|| {
             Error::Numerical("disk critical speed: elastic stiffness not positive definite".into())
         })?;
@@ -169,7 +169,7 @@ pub fn system_disk_critical_speeds(
             .fold(0.0, f64::max);
         if mu_max > 0.0 {
             out.push(DiskCriticalSpeed {
-                disk: format!("flexible disk {}", r.disk),
+                disk: sys.dofs.flexible_tags.get(r.disk).cloned().unwrap_or_else(|| format!("flexible disk {}", r.disk)),
                 nodal_diameters: r.n,
                 speed_rad_s: 1.0 / mu_max.sqrt(),
             });

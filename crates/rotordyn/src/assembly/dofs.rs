@@ -18,6 +18,8 @@ pub struct DofMap {
     pub node_z: Vec<f64>,
     /// DOF ranges of the flexible disks' harmonics (after their shaft node's DOFs).
     pub flexible: Vec<FlexibleRange>,
+    /// Tag of each flexible disk (indexed like `Model::flexible_disks`).
+    pub flexible_tags: Vec<String>,
 }
 
 /// The global DOFs of one harmonic of one flexible disk.
@@ -98,6 +100,7 @@ impl DofMap {
             n_shaft_nodes: ns,
             node_z: model.node_positions(),
             flexible,
+            flexible_tags: model.flexible_disks.iter().map(|d| d.tag.clone()).collect(),
         }
     }
 

@@ -93,6 +93,8 @@ pub struct FeTransient {
     k0: Dia,
     g: Dia,
     kacc: Dia,
+    /// Stiffness per Ω² (flexible disks: prestress, spin softening), if any.
+    k2: Option<Dia>,
     /// D = C + C_b + Ω G and K + K_b + Ω̇ K_acc at `comb_at` = (Ω, Ω̇).
     d_eff: Dia,
     k_eff: Dia,
@@ -176,7 +178,10 @@ impl FeTransient {
             }
         }
         let (mut kl, mut ku) = (0, 0);
-        for a in [&lin.m0, &lin.c0, &lin.k0, &lin.g, &lin.kacc] {
+        for a in [&lin.m0, &lin.c0, &lin.k0, &lin.g, &lin.kacc]
+            .into_iter()
+            .chain(lin.k2.as_ref())
+        {
             let (l, u) = bandwidths(a);
             kl = kl.max(l);
             ku = ku.max(u);
@@ -288,8 +293,10 @@ impl FeTransient {
                     .collect()
             })
             .collect();
+        let mut coupled = vec![&lin.m0, &lin.c0, &lin.k0, &lin.g, &lin.kacc];
+        coupled.extend(lin.k2.as_ref());
         let pairs = blocks::couplings(
-            &[&lin.m0, &lin.c0, &lin.k0, &lin.g, &lin.kacc],
+            &coupled,
             bearing_dofs
                 .iter()
                 .map(|v| v.as_slice())
@@ -322,6 +329,7 @@ impl FeTransient {
             k0: band(&lin.k0)?,
             g: band(&lin.g)?,
             kacc: band(&lin.kacc)?,
+            k2: lin.k2.as_ref().map(band).transpose()?,
             d_eff: Dia::zeros(n, kl, ku),
             k_eff: Dia::zeros(n, kl, ku),
             comb_at: (f64::NAN, f64::NAN),
@@ -481,7 +489,7 @@ impl FeTransient {
         }
     }
 
-    /// Brings D = C + C_b + Ω G and K + K_b + Ω̇ K_acc to (Ω, Ω̇) = (w, wd).
+    /// Brings D = C + C_b + Ω G and K + K_b + Ω̇ K_acc + Ω² K₂ to (Ω, Ω̇) = (w, wd).
     fn prepare(&mut self, w: f64, wd: f64) {
         if self.comb_at == (w, wd) {
             return;
@@ -489,6 +497,9 @@ impl FeTransient {
         self.update_bearings(w);
         self.d_eff.set_combination(&self.c0, w, &self.g);
         self.k_eff.set_combination(&self.k0, wd, &self.kacc);
+        if let Some(k2) = &self.k2 {
+            self.k_eff.add_scaled(w * w, k2);
+        }
         for s in &self.bearings {
             let (d, k) = (&mut self.d_eff, &mut self.k_eff);
             stamp(&s.c, s.node, s.link, &mut |i, j, val| d.add(i, j, val));

@@ -188,6 +188,7 @@ impl CraigBampton {
             k0: project(&t, &full.k0),
             g: project(&t, &full.g),
             kacc: project(&t, &full.kacc),
+            k2: full.k2.as_ref().map(|k2| project(&t, k2)),
             weight: [wv(&full.weight[0]), wv(&full.weight[1])],
             bearings,
             index: full

@@ -259,3 +259,6 @@ pub fn brsb_rub_benchmark() -> Model {
 
 /// Native TOML text of [`brsb`], as written by `rotordyn example brsb`.
 pub const BRSB_TOML: &str = include_str!("../../../../examples/brsb.toml");
+
+/// A fan rotor with a flexible (hub-web-rim) disk: Friswell 5.9.1 with disk 2 flexible.
+pub const FAN_DISK_TOML: &str = include_str!("../../../../examples/fan_disk.toml");

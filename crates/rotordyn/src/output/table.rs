@@ -76,12 +76,14 @@ pub fn modal_table(r: &ModalResult) -> String {
         r.speed_rad_s,
         rad_s_to_rpm(r.speed_rad_s)
     );
+    // A nodal-diameter column only when the rotor has flexible disks.
+    let nd = r.modes.iter().any(|m| m.nodal_diameters.is_some());
     let rows: Vec<Vec<String>> = r
         .modes
         .iter()
         .enumerate()
         .map(|(i, m)| {
-            if m.rigid_body {
+            let mut row = if m.rigid_body {
                 vec![
                     i.to_string(),
                     "0".into(),
@@ -106,15 +108,23 @@ pub fn modal_table(r: &ModalResult) -> String {
                     whirl_name(m.whirl).into(),
                     kind_name(m.kind).into(),
                 ]
+            };
+            if nd {
+                row.push(m.nodal_diameters.map_or("-".into(), |n| n.to_string()));
             }
+            row
         })
         .collect();
-    s.push_str(&render(
-        &[
-            "mode", "wn rad/s", "wn Hz", "wd rad/s", "zeta", "log dec", "whirl", "kind",
-        ],
-        &rows,
-    ));
+    let mut header = vec![
+        "mode", "wn rad/s", "wn Hz", "wd rad/s", "zeta", "log dec", "whirl", "kind",
+    ];
+    if nd {
+        header.push("ND");
+    }
+    s.push_str(&render(&header, &rows));
+    if nd {
+        s.push_str("\nND: nodal diameters of a flexible-disk mode (whirl: its travelling-wave direction in the fixed frame)\n");
+    }
     s
 }
 
@@ -182,6 +192,24 @@ pub fn campbell_table(c: &CampbellResult) -> String {
         &["order", "rpm", "rad/s", "mode", "whirl", "kind", "log dec"],
         &rows,
     ));
+    if !c.disk_critical_speeds.is_empty() {
+        s.push_str(
+            "\nDisk critical speeds (a flexible disk's backward travelling wave at zero frequency in the fixed frame)\n\n",
+        );
+        let rows: Vec<Vec<String>> = c
+            .disk_critical_speeds
+            .iter()
+            .map(|d| {
+                vec![
+                    d.disk.clone(),
+                    d.nodal_diameters.to_string(),
+                    format!("{:.1}", rad_s_to_rpm(d.speed_rad_s)),
+                    format!("{:.4}", d.speed_rad_s),
+                ]
+            })
+            .collect();
+        s.push_str(&render(&["disk", "ND", "rpm", "rad/s"], &rows));
+    }
     s
 }
 

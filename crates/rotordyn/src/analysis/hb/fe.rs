@@ -63,6 +63,8 @@ pub struct FeHb {
     c0: BandMatrix<f64>,
     k0: BandMatrix<f64>,
     g: BandMatrix<f64>,
+    /// Stiffness per Ω² (flexible disks), if any.
+    k2: Option<BandMatrix<f64>>,
     bearings: Vec<Stamped>,
     nl: Vec<Box<dyn NonlinearElement>>,
     unbalances: Vec<([usize; 2], f64, f64, usize)>,
@@ -91,14 +93,6 @@ impl FeHb {
         exc: &FeExcitation,
         nodes: &[usize],
     ) -> Result<FeHb> {
-        if sys.has_spin_stiffness() {
-            return Err(Error::Argument(
-                "harmonic balance: the rotor has flexible disks, whose speed-dependent (Ω²) \
-                 stiffness harmonic balance does not include yet; model the disks as rigid \
-                 [[disk]] tables for this analysis"
-                    .into(),
-            ));
-        }
         let n = sys.n();
         let mut seeds: Vec<usize> = Vec::new();
         for e in &nl {
@@ -196,8 +190,9 @@ impl FeHb {
         }
         let sub = |a: &Mat<f64>| submatrix(a, &keep);
         let (m0, c0, k0, g) = (sub(&sys.m0), sub(&sys.c0), sub(&sys.k0), sub(&sys.g));
+        let k2 = sys.has_spin_stiffness().then(|| sub(&sys.k2));
         let (mut kl, mut ku) = (0usize, 0usize);
-        for a in [&m0, &c0, &k0, &g] {
+        for a in [&m0, &c0, &k0, &g].into_iter().chain(k2.as_ref()) {
             let (l, u) = bandwidths(a);
             kl = kl.max(l);
             ku = ku.max(u);
@@ -249,6 +244,7 @@ impl FeHb {
             c0: band(&c0)?,
             k0: band(&k0)?,
             g: band(&g)?,
+            k2: k2.as_ref().map(band).transpose()?,
             keep,
             bearings,
             unbalances: unbalances
@@ -283,6 +279,11 @@ impl HbSystem for FeHb {
         let (mut m, mut c, mut k) = (self.m0.clone(), self.c0.clone(), self.k0.clone());
         for (ci, gi) in c.data.iter_mut().zip(&self.g.data) {
             *ci += speed * gi;
+        }
+        if let Some(k2) = &self.k2 {
+            for (ki, k2i) in k.data.iter_mut().zip(&k2.data) {
+                *ki += speed * speed * k2i;
+            }
         }
         for s in &self.bearings {
             let bc = BearingCoefficients::of(&s.bearing, speed);

@@ -97,6 +97,14 @@ impl Dia {
         }
     }
 
+    /// self += s · b (same layout).
+    pub(crate) fn add_scaled(&mut self, s: f64, b: &Dia) {
+        debug_assert!(b.data.len() == self.data.len());
+        for (o, y) in self.data.iter_mut().zip(&b.data) {
+            *o += s * y;
+        }
+    }
+
     /// Writes Σ c_k A_k into the band matrix `s` (same bandwidths as the terms).
     pub(crate) fn write_band(terms: &[(f64, &Dia)], s: &mut BandMatrix<f64>) {
         let d0 = terms[0].1;

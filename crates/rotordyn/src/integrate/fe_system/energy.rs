@@ -11,7 +11,7 @@ use crate::integrate::SecondOrderSystem;
 pub struct EnergyTerms {
     /// Kinetic energy ½ q̇ᵀ M q̇, J.
     pub kinetic: f64,
-    /// Strain energy of the linear part ½ qᵀ (K + K_b) q, J.
+    /// Strain energy of the linear part ½ qᵀ (K + K_b + Ω² K₂) q, J.
     pub potential: f64,
     /// Power of the external forces f_extᵀ q̇, W.
     pub power_external: f64,
@@ -38,6 +38,11 @@ impl FeTransient {
         mul_add(&self.k0, q, &mut kq);
         mul_add(&self.c0, v, &mut cv);
         mul_add(&self.kacc, q, &mut aq);
+        if let Some(k2) = &self.k2 {
+            let mut k2q = vec![0.0; n];
+            mul_add(k2, q, &mut k2q);
+            kq.iter_mut().zip(&k2q).for_each(|(a, b)| *a += w * w * b);
+        }
         for s in &self.bearings {
             stamp(&s.k, s.node, s.link, &mut |i, j, val| kq[i] += val * q[j]);
             stamp(&s.c, s.node, s.link, &mut |i, j, val| cv[i] += val * v[j]);

@@ -46,6 +46,8 @@ pub(crate) struct LinearParts {
     pub k0: Mat<f64>,
     pub g: Mat<f64>,
     pub kacc: Mat<f64>,
+    /// Stiffness per Ω² (flexible disks), None when nothing depends on Ω².
+    pub k2: Option<Mat<f64>>,
     /// Weight per unit gravity along x and along y (force vectors in these coordinates).
     pub weight: [Vec<f64>; 2],
     /// Bearings with their (node, link) x/y indices in these coordinates.
@@ -62,14 +64,6 @@ pub(crate) struct LinearParts {
 impl LinearParts {
     /// The full finite-element rotor.
     pub(crate) fn of(sys: &RotorSystem) -> Result<LinearParts> {
-        if sys.has_spin_stiffness() {
-            return Err(Error::Argument(
-                "transient: the rotor has flexible disks, whose speed-dependent (Ω²) stiffness \
-                 the time integration does not include yet; model the disks as rigid [[disk]] \
-                 tables for this analysis"
-                    .into(),
-            ));
-        }
         let n = sys.n();
         let dofs = &sys.dofs;
         let mut bearings = Vec::new();
@@ -99,6 +93,7 @@ impl LinearParts {
             k0: sys.k0.clone(),
             g: sys.g.clone(),
             kacc: acceleration_stiffness(sys),
+            k2: sys.has_spin_stiffness().then(|| sys.k2.clone()),
             weight,
             bearings,
             index: (0..dofs.n_nodes()).map(|nd| dofs.node(nd)).collect(),
