@@ -10,6 +10,7 @@ use rotordyn::assembly::bladed::BladedSystem;
 use rotordyn::assembly::{Rotor, RotorSystem};
 use rotordyn::model::examples;
 use rotordyn::output::bladed_plots::{bladed_mode_svg, RotorView};
+use rotordyn::output::disk_plots;
 use rotordyn::output::{bladed_out, csv_out, plots, table};
 use rotordyn::units;
 
@@ -35,7 +36,7 @@ pub fn demo(out: &Path) -> Result<()> {
     let c = analysis::campbell(&sys, &speeds, &opts)?;
     outln!("{}", table::campbell_table(&c));
     out_dir(out)?;
-    write_modal_files(out, &r, &sys)?;
+    write_modal_files(out, &r, &sys, &model)?;
     write_campbell_files(out, &c, &opts.orders)?;
     outln!(
         "Campbell diagram, mode shapes and CSV files written to {}",
@@ -73,7 +74,12 @@ pub fn check(path: &Path, json: bool) -> Result<()> {
     Ok(())
 }
 
-fn write_modal_files(dir: &Path, r: &analysis::ModalResult, sys: &RotorSystem) -> Result<()> {
+fn write_modal_files(
+    dir: &Path,
+    r: &analysis::ModalResult,
+    sys: &RotorSystem,
+    model: &rotordyn::model::Model,
+) -> Result<()> {
     csv_out::write_modal(dir, r, &sys.dofs)?;
     for (i, m) in r.flexible().enumerate().take(12) {
         let title = format!(
@@ -85,6 +91,11 @@ fn write_modal_files(dir: &Path, r: &analysis::ModalResult, sys: &RotorSystem) -
         );
         let svg = plots::mode_shape_svg(&title, &sys.dofs.node_z, &m.shape, &sys.dofs);
         write(dir, &format!("mode_shape_{i}.svg"), &svg)?;
+        if m.nodal_diameters.is_some() {
+            if let Some(svg) = disk_plots::disk_mode_svg(&title, &m.shape, &sys.dofs, model) {
+                write(dir, &format!("disk_mode_{i}.svg"), &svg)?;
+            }
+        }
     }
     Ok(())
 }
@@ -121,7 +132,7 @@ pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result
     }
     if let Some(dir) = &out.out {
         out_dir(dir)?;
-        write_modal_files(dir, &r, &sys)?;
+        write_modal_files(dir, &r, sys, rotor.model())?;
     }
     Ok(())
 }

@@ -313,5 +313,62 @@ fn spin_stiffness_moves_the_unbalance_response() {
     let without = unbalance_response(&sys, &opts).unwrap().probes[0].amplitude_m_0pk[0];
     let change = (with / without - 1.0).abs();
     eprintln!("K2 effect at 3000 rpm: {with:e} m with, {without:e} m without ({change:e})");
-    assert!(change > 1e-2, "Ω²K₂ changes the response by only {change:e}");
+    assert!(
+        change > 1e-2,
+        "Ω²K₂ changes the response by only {change:e}"
+    );
+}
+
+/// Radial shapes of the disk modes: the fan disk's n = 2 family at rest has, mode by mode,
+/// 0, 1, 2, … nodal circles (sign changes of w(r) between bore and rim; Leissa's (n, s)
+/// ordering), the bore of an n ≥ 2 harmonic does not move, and every disk mode gets a plot.
+#[test]
+fn disk_mode_radial_shapes_have_increasing_nodal_circles() {
+    use rotordyn::model::examples::FAN_DISK_TOML;
+    use rotordyn::output::disk_plots::{disk_mode_svg, radial_deflection};
+    let model = Model::from_toml_str(FAN_DISK_TOML, "fan_disk.toml").unwrap();
+    let sys = RotorSystem::assemble(&model).unwrap();
+    let r = modal(&sys, 0.0, &ModalOptions { n_modes: Some(60) }).unwrap();
+    let range = *sys.dofs.flexible.iter().find(|f| f.n == 2).unwrap();
+    let mut circles = Vec::new();
+    for m in r.flexible().filter(|m| m.nodal_diameters == Some(2)) {
+        let (radii, blocks) = radial_deflection(&m.shape, &sys.dofs, &model, &range).unwrap();
+        assert_eq!(radii.len(), blocks[0].len());
+        // The block carrying the mode (a standing wave at rest: cos or sin alone).
+        let b = blocks
+            .iter()
+            .max_by(|a, b| {
+                let e = |v: &Vec<faer::c64>| v.iter().map(|x| x.norm_sqr()).sum::<f64>();
+                e(a).total_cmp(&e(b))
+            })
+            .unwrap();
+        assert!(b[0].norm() == 0.0, "an n = 2 bore moved: {}", b[0]);
+        let big = b.iter().fold(0.0f64, |a, v| a.max(v.norm()));
+        let big_v = *b.iter().find(|v| v.norm() == big).unwrap();
+        let rot = big_v.conj() / big;
+        // Sign changes of the real shape, ignoring values below 1e-6 of the largest (the
+        // clamped bore region).
+        let vals: Vec<f64> = b
+            .iter()
+            .map(|v| (v * rot).re)
+            .filter(|v| v.abs() > 1e-6 * big)
+            .collect();
+        circles.push(vals.windows(2).filter(|w| w[0] * w[1] < 0.0).count());
+        assert!(disk_mode_svg("test", &m.shape, &sys.dofs, &model).is_some());
+    }
+    // Repeated pairs (cos and sin) at rest: each count appears twice.
+    assert!(
+        circles.len() >= 4,
+        "only {} n = 2 modes among the lowest 60",
+        circles.len()
+    );
+    let mut expect = Vec::new();
+    for s in 0..circles.len() / 2 {
+        expect.extend([s, s]);
+    }
+    assert_eq!(
+        circles[..expect.len()],
+        expect[..],
+        "nodal circles per n = 2 mode"
+    );
 }

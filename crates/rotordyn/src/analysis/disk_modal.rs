@@ -169,7 +169,12 @@ pub fn system_disk_critical_speeds(
             .fold(0.0, f64::max);
         if mu_max > 0.0 {
             out.push(DiskCriticalSpeed {
-                disk: sys.dofs.flexible_tags.get(r.disk).cloned().unwrap_or_else(|| format!("flexible disk {}", r.disk)),
+                disk: sys
+                    .dofs
+                    .flexible_tags
+                    .get(r.disk)
+                    .cloned()
+                    .unwrap_or_else(|| format!("flexible disk {}", r.disk)),
                 nodal_diameters: r.n,
                 speed_rad_s: 1.0 / mu_max.sqrt(),
             });

@@ -4,6 +4,7 @@ pub mod atomic;
 pub mod bladed_out;
 pub mod bladed_plots;
 pub mod csv_out;
+pub mod disk_plots;
 pub mod finite;
 pub mod forced;
 pub mod hb_out;

@@ -117,6 +117,20 @@ pub fn campbell_svg(c: &CampbellResult, orders: &[f64], speed_unit: SpeedAxis) -
         crit,
         Style::markers("#000000", Marker::Circle),
     ));
+    // Disk critical speeds: a backward wave at zero frequency, marked on the speed axis.
+    let disk: Vec<(f64, f64)> = c
+        .disk_critical_speeds
+        .iter()
+        .map(|d| (u(d.speed_rad_s), 0.0))
+        .filter(|p| p.0 >= x0 && p.0 <= x1)
+        .collect();
+    if !disk.is_empty() {
+        chart.push(Series::new(
+            "disk critical speed (backward wave at 0)",
+            disk,
+            Style::markers("#c00000", Marker::Triangle),
+        ));
+    }
     chart.to_svg()
 }
 
