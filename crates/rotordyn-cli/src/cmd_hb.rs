@@ -34,7 +34,7 @@ pub struct HbArgs {
     /// power of two ≥ 4H+1, at least 16).
     #[arg(long)]
     samples: Option<usize>,
-    /// Unbalance NODE:MAGNITUDE_KGM[:PHASE_DEG] (repeatable; phase from x toward y).
+    /// Unbalance NODE:MAGNITUDE[:PHASE_DEG], magnitude in kg·m or with a unit (100g·mm, 0.5oz·in) (repeatable; phase from x toward y).
     #[arg(long = "unbalance", value_name = "NODE:KGM:DEG")]
     unbalances: Vec<String>,
     /// Harmonic force NODE:DOF:AMPLITUDE[:ORDER[:PHASE_DEG]]: A cos(r Ω t + φ) at order r of the

@@ -35,7 +35,7 @@ pub struct SweepArgs {
     /// Nodes to record, comma separated (default: every shaft node; lumped: stations 1-3).
     #[arg(long, value_delimiter = ',')]
     nodes: Vec<usize>,
-    /// Unbalance NODE:MAGNITUDE_KGM[:PHASE_DEG] (repeatable; finite-element rotors).
+    /// Unbalance NODE:MAGNITUDE[:PHASE_DEG], magnitude in kg·m or with a unit (100g·mm, 0.5oz·in) (repeatable; finite-element rotors).
     #[arg(long = "unbalance", value_name = "NODE:KGM:DEG")]
     unbalances: Vec<String>,
     /// Gravity along −y.

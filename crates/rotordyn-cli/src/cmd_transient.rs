@@ -58,7 +58,7 @@ pub struct TransientArgs {
     /// the state at its start, one linear solve per step; first order in the step (FE models).
     #[arg(long)]
     lagged_force: bool,
-    /// Unbalance NODE:MAGNITUDE_KGM[:PHASE_DEG] (repeatable; phase from x toward y).
+    /// Unbalance NODE:MAGNITUDE[:PHASE_DEG], magnitude in kg·m or with a unit (100g·mm, 0.5oz·in) (repeatable; phase from x toward y).
     #[arg(long = "unbalance", value_name = "NODE:KGM:DEG")]
     unbalances: Vec<String>,
     /// Harmonic force NODE:DOF:AMPLITUDE:FREQUENCY[:PHASE_DEG], F = A cos(ωt + φ), A 0-peak in

@@ -18,7 +18,7 @@ pub enum Forced {
     Unbalance {
         /// Model file (native or ROSS).
         model: PathBuf,
-        /// Unbalance NODE:MAGNITUDE_KGM[:PHASE_DEG] (repeatable; phase from x toward y).
+        /// Unbalance NODE:MAGNITUDE[:PHASE_DEG], magnitude in kg·m or with a unit (100g·mm, 0.5oz·in) (repeatable; phase from x toward y).
         #[arg(long = "unbalance", value_name = "NODE:KGM:DEG")]
         unbalances: Vec<String>,
         /// Operating speed range NMIN:NMC (rpm by default) for the API 684 report.

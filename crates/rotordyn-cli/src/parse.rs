@@ -95,16 +95,20 @@ pub fn orders(orders: &[f64]) -> Result<Vec<f64>> {
 /// Largest unbalance magnitude accepted, kg·m (a 1000 kg rotor 1 m off its axis).
 pub const MAX_UNBALANCE_KGM: f64 = 1e3;
 
-/// Parses `--unbalance NODE:MAGNITUDE_KGM[:PHASE_DEG]`.
+/// Parses `--unbalance NODE:MAGNITUDE[:PHASE_DEG]` (magnitude in kg·m or with a unit).
 pub fn parse_unbalance(text: &str) -> Result<Unbalance> {
     let p: Vec<&str> = text.split(':').collect();
     if !(2..=3).contains(&p.len()) {
-        bail!("--unbalance '{text}': expected NODE:MAGNITUDE_KGM[:PHASE_DEG], e.g. 2:1e-4:0");
+        bail!(
+            "--unbalance '{text}': expected NODE:MAGNITUDE[:PHASE_DEG], MAGNITUDE in kg·m or with \
+             a unit (g·mm, g·cm, oz·in), e.g. 2:1e-4:0 or 2:100g·mm:0"
+        );
     }
-    let magnitude_kg_m = number(p[1], "--unbalance", text, "MAGNITUDE_KGM")?;
+    let magnitude_kg_m = rotordyn::units::parse_unbalance(p[1])
+        .map_err(|e| anyhow::anyhow!("--unbalance '{text}': MAGNITUDE {e}"))?;
     if !(0.0..=MAX_UNBALANCE_KGM).contains(&magnitude_kg_m) {
         bail!(
-            "--unbalance '{text}': MAGNITUDE_KGM {} must be from 0 to {MAX_UNBALANCE_KGM} kg·m",
+            "--unbalance '{text}': MAGNITUDE {} kg·m must be from 0 to {MAX_UNBALANCE_KGM} kg·m",
             show_number(magnitude_kg_m)
         );
     }
@@ -196,9 +200,13 @@ mod tests {
         assert_eq!(orders(&[1.0, 0.5]).unwrap(), vec![1.0, 0.5]);
         let e = format!("{:#}", parse_unbalance("4:1e308:0").unwrap_err());
         assert!(
-            e.contains("MAGNITUDE_KGM 1e308 must be from 0 to 1000"),
+            e.contains("MAGNITUDE 1e308 kg·m must be from 0 to 1000"),
             "{e}"
         );
+        let u = parse_unbalance("4:100g·mm:30").unwrap();
+        assert!((u.magnitude_kg_m - 1e-4).abs() < 1e-18 && u.phase_deg == 30.0);
+        let e = format!("{:#}", parse_unbalance("4:1lb·ft").unwrap_err());
+        assert!(e.contains("unit 'lb·ft' is not one of"), "{e}");
         let e = format!("{:#}", parse_harmonic("3:y:1e300:25hz").unwrap_err());
         assert!(e.contains("AMPLITUDE"), "{e}");
     }

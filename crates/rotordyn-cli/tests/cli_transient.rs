@@ -303,7 +303,7 @@ fn bad_arguments_fail_cleanly() {
         ),
         (
             with(&["--speed", "4000", "--revs", "10", "--unbalance", "2:x"]),
-            "MAGNITUDE_KGM",
+            "MAGNITUDE 'x' is not a finite number",
         ),
         (
             with(&[

@@ -204,15 +204,15 @@ fn bad_arguments_fail_cleanly() {
     let s = ["--speeds", "0:1000:5"];
     fails(
         &[&["unbalance", &m, "--unbalance", "2:x:0"][..], &s].concat(),
-        "MAGNITUDE_KGM",
+        "MAGNITUDE 'x' is not a finite number",
     );
     fails(
         &[&["unbalance", &m, "--unbalance", "2"][..], &s].concat(),
-        "NODE:MAGNITUDE_KGM",
+        "NODE:MAGNITUDE[:PHASE_DEG]",
     );
     fails(
         &[&["unbalance", &m, "--unbalance", "2:-1:0"][..], &s].concat(),
-        "MAGNITUDE_KGM -1 must be from 0 to 1000",
+        "MAGNITUDE -1 kg·m must be from 0 to 1000",
     );
     fails(
         &[&["unbalance", &m, "--unbalance", "99:1e-4:0"][..], &s].concat(),
@@ -263,4 +263,29 @@ fn bad_arguments_fail_cleanly() {
         .concat(),
         "receptance, mobility or accelerance",
     );
+}
+
+#[test]
+fn unbalance_in_gram_millimetres_and_ounce_inches_is_the_same_unbalance_in_kg_m() {
+    let m = model();
+    let amp = |u: &str| {
+        json(&[
+            "unbalance",
+            &m,
+            "--speeds",
+            "3000:3000:1",
+            "--unbalance",
+            u,
+            "--probe",
+            "2",
+            "--json",
+        ])["probes"][0]["amplitude_m_0pk"][0]
+            .as_f64()
+            .unwrap()
+    };
+    let si = amp("2:1e-4:0");
+    // 100 g·mm = 1e-4 kg·m; 1 oz·in = 7.20077887375e-4 kg·m (1 oz = 28.349523125 g,
+    // 1 in = 25.4 mm); the response is linear in the unbalance.
+    assert!((amp("2:100g·mm:0") / si - 1.0).abs() < 1e-12);
+    assert!((amp("2:1oz·in:0") / si - 7.20077887375).abs() < 1e-9);
 }

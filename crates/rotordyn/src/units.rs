@@ -157,6 +157,58 @@ pub fn logspace(a: f64, b: f64, count: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Units accepted for an unbalance (mass × eccentricity) and their value in kg·m.
+pub const UNBALANCE_UNITS: [(&str, f64); 4] = [
+    ("kgm", 1.0),
+    ("gmm", 1e-6),
+    ("gcm", 1e-5),
+    // 1 oz = 28.349523125 g, 1 in = 25.4 mm (exact).
+    ("ozin", 28.349523125e-3 * 25.4e-3),
+];
+
+/// Parses an unbalance magnitude: a number with an optional unit `kg·m` (the default),
+/// `g·mm`, `g·cm` or `oz·in` (the dot may be `·`, `.`, `*` or absent). Returns kg·m.
+pub fn parse_unbalance(text: &str) -> Result<f64> {
+    let t = text.trim();
+    let split = t
+        .char_indices()
+        .find(|&(i, c)| {
+            c.is_ascii_alphabetic()
+                && !((c == 'e' || c == 'E')
+                    && t[i + 1..].starts_with(|d: char| d.is_ascii_digit() || d == '-' || d == '+'))
+        })
+        .map_or(t.len(), |(i, _)| i);
+    let (num, unit) = t.split_at(split);
+    let v: f64 = num
+        .trim()
+        .parse()
+        .ok()
+        .filter(|v: &f64| v.is_finite())
+        .ok_or_else(|| {
+            Error::Argument(format!(
+            "'{}' is not a finite number (an unbalance in kg·m, or with a unit: g·mm, g·cm, oz·in)",
+            if num.trim().is_empty() { t } else { num.trim() }
+        ))
+        })?;
+    let key: String = unit
+        .chars()
+        .filter(|c| !matches!(c, '·' | '.' | '*' | ' ' | '⋅'))
+        .collect::<String>()
+        .to_ascii_lowercase();
+    if key.is_empty() {
+        return Ok(v);
+    }
+    UNBALANCE_UNITS
+        .iter()
+        .find(|(k, _)| *k == key)
+        .map(|(_, f)| v * f)
+        .ok_or_else(|| {
+            Error::Argument(format!(
+                "'{text}': unit '{unit}' is not one of kg·m, g·mm, g·cm, oz·in"
+            ))
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -216,5 +268,22 @@ mod tests {
         assert_eq!(parse_speed("0").unwrap(), 0.0);
         assert!(parse_speed("1e308").is_err());
         assert!(parse_speed_range(&format!("0:100:{MAX_RANGE_COUNT}")).is_ok());
+    }
+
+    #[test]
+    fn unbalance_units() {
+        assert_eq!(parse_unbalance("1e-4").unwrap(), 1e-4);
+        assert_eq!(parse_unbalance("1e-4kg·m").unwrap(), 1e-4);
+        assert!((parse_unbalance("100g·mm").unwrap() - 1e-4).abs() < 1e-18);
+        assert!((parse_unbalance("10 g.cm").unwrap() - 1e-4).abs() < 1e-18);
+        // 1 oz·in = 28.349523125 g × 25.4 mm = 720.077887375 g·mm.
+        // Tolerance: a few ulps of the two exact factors multiplied in f64.
+        assert!((parse_unbalance("1ozin").unwrap() / 720.077887375e-6 - 1.0).abs() < 1e-14);
+        assert!((parse_unbalance("2.5E-1oz*in").unwrap() / 180.01947184375e-6 - 1.0).abs() < 1e-14);
+        assert!(parse_unbalance("1 lb·ft")
+            .unwrap_err()
+            .to_string()
+            .contains("oz·in"));
+        assert!(parse_unbalance("abc").is_err());
     }
 }

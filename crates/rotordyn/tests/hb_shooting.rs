@@ -35,7 +35,14 @@ fn rhs(t: f64, w: f64, s: &[f64; 6]) -> [f64; 6] {
     let dq = -(KAPPA + 3.0 * GAMMA * q * q) / MU;
     let dv = -C / MU;
     // A = [[0, 1], [dq, dv]]; Φ' = A Φ, Φ row-major [Φ00, Φ01, Φ10, Φ11].
-    [v, a, s[4], s[5], dq * s[2] + dv * s[4], dq * s[3] + dv * s[5]]
+    [
+        v,
+        a,
+        s[4],
+        s[5],
+        dq * s[2] + dv * s[4],
+        dq * s[3] + dv * s[5],
+    ]
 }
 
 /// One period T = 2π/Ω from (q0, v0) by RK4 with `steps` steps: final state and monodromy.
@@ -100,7 +107,10 @@ fn harmonic_balance_orbits_are_shooting_fixed_points_with_the_monodromy_multipli
         // Liouville: μ1 μ2 = det Φ(T) = exp(−cT/μ).
         let det = s[2] * s[5] - s[3] * s[4];
         let t = 2.0 * std::f64::consts::PI / w;
-        assert!((det / (-C * t / MU).exp() - 1.0).abs() < 1e-9, "det Φ = {det}");
+        assert!(
+            (det / (-C * t / MU).exp() - 1.0).abs() < 1e-9,
+            "det Φ = {det}"
+        );
         let st = p.stability.as_ref().expect("stability computed by default");
         let hill = st.multipliers[0];
         let d = (hill[0] - mono[0].0).hypot(hill[1].abs() - mono[0].1.abs());
@@ -120,7 +130,16 @@ fn harmonic_balance_orbits_are_shooting_fixed_points_with_the_monodromy_multipli
     // Measured: defect 1.9e-8, multipliers 4.0e-7. The defect is the HB truncation at H = 9
     // (RK4 with 4000 steps per period contributes ~1e-12) and the multiplier difference that
     // of the truncated Hill matrix; the bounds leave a factor 5 and 25.
-    assert!(worst_fix < 1e-7, "HB orbit is no shooting fixed point: {worst_fix:e}");
-    assert!(worst_mu < 1e-5, "Hill and monodromy multipliers differ by {worst_mu:e}");
-    assert!(unstable_seen > 0, "the middle (unstable) branch was not sampled");
+    assert!(
+        worst_fix < 1e-7,
+        "HB orbit is no shooting fixed point: {worst_fix:e}"
+    );
+    assert!(
+        worst_mu < 1e-5,
+        "Hill and monodromy multipliers differ by {worst_mu:e}"
+    );
+    assert!(
+        unstable_seen > 0,
+        "the middle (unstable) branch was not sampled"
+    );
 }

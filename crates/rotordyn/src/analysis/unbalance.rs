@@ -216,7 +216,7 @@ pub fn unbalance_vectors(
 ) -> Result<Vec<Vec<c64>>> {
     if unbalances.is_empty() {
         return Err(Error::Argument(
-            "unbalance: no unbalance given (at least one NODE:MAGNITUDE_KGM:PHASE_DEG)".into(),
+            "unbalance: no unbalance given (at least one NODE:MAGNITUDE:PHASE_DEG)".into(),
         ));
     }
     let mut at = Vec::with_capacity(unbalances.len());
