@@ -3,10 +3,10 @@
 
 use faer::Mat;
 use rotordyn::analysis::bladed_modal::{
-    bladed_modal, BladedMethod, BladedModalOptions, BladedModalResult, Coupling, MethodChoice,
+    bladed_modal, BladedMethod, BladedModalOptions, Coupling, MethodChoice,
 };
 use rotordyn::analysis::floquet::FloquetOptions;
-use rotordyn::analysis::ModeKind;
+use rotordyn::analysis::{ModalResult, ModeKind};
 use rotordyn::assembly::bladed::{BladeStage, BladedSystem, ClampedBlade};
 use rotordyn::elements::blade::{blade_matrices, BladeGeometry, Direction};
 
@@ -106,9 +106,9 @@ fn opts(method: MethodChoice, n_modes: usize) -> BladedModalOptions {
     }
 }
 
-fn coleman(sys: &BladedSystem, speed: f64, n: usize) -> BladedModalResult {
+fn coleman(sys: &BladedSystem, speed: f64, n: usize) -> ModalResult {
     let r = bladed_modal(sys, speed, &opts(MethodChoice::Coleman, n)).unwrap();
-    assert_eq!(r.method, BladedMethod::Coleman);
+    assert_eq!(r.method(), Some(BladedMethod::Coleman));
     r
 }
 
@@ -172,7 +172,7 @@ fn compare_coleman_floquet(sys: &BladedSystem, speed: f64, n_modes: usize) -> (f
     let mut o2 = opts(MethodChoice::Floquet, n_modes);
     o2.floquet.resolution = 0.25;
     let f2 = bladed_modal(sys, speed, &o2).unwrap();
-    assert_eq!(f1.method, BladedMethod::Floquet);
+    assert_eq!(f1.method(), Some(BladedMethod::Floquet));
     assert_eq!(c.modes.len(), f1.modes.len());
     assert_eq!(c.modes.len(), f2.modes.len());
     let (mut worst, mut worst_conv) = (0.0f64, 0.0f64);
@@ -190,8 +190,8 @@ fn compare_coleman_floquet(sys: &BladedSystem, speed: f64, n_modes: usize) -> (f
             "{speed} rad/s: Coleman {la} vs Floquet {lb} (conv {conv:e})"
         );
         assert_eq!(a.kind, b.kind, "{la}");
-        assert_eq!(a.nodal_diameter, b.nodal_diameter, "{la}");
-        assert_eq!(a.couples_with, b.couples_with, "{la}");
+        assert_eq!(a.nodal_diameter(), b.nodal_diameter(), "{la}");
+        assert_eq!(a.couples_with(), b.couples_with(), "{la}");
         worst = worst.max(d / la.norm());
         worst_conv = worst_conv.max(conv / la.norm());
     }
@@ -226,9 +226,9 @@ fn coleman_agrees_with_floquet_on_anisotropic_supports() {
 }
 
 /// Blade-involving modes of `r` with nodal diameter `nd`, frequencies ascending.
-fn with_nd(r: &BladedModalResult, nd: usize) -> Vec<f64> {
+fn with_nd(r: &ModalResult, nd: usize) -> Vec<f64> {
     r.flexible()
-        .filter(|m| m.nodal_diameter == Some(nd))
+        .filter(|m| m.nodal_diameter() == Some(nd))
         .map(|m| m.damped_frequency_rad_s)
         .collect()
 }
@@ -250,16 +250,16 @@ fn coupling_rule_on_four_five_and_six_blades() {
             assert_eq!(at.len(), n - 3, "n = {n}, blade-alone {wb}");
             for m in at {
                 assert_eq!(m.kind, ModeKind::Blade);
-                assert_eq!(m.couples_with, Some(Coupling::None));
-                assert!(m.nodal_diameter.unwrap() >= 2);
+                assert_eq!(m.couples_with(), Some(Coupling::None));
+                assert!(m.nodal_diameter().unwrap() >= 2);
             }
         }
         // Every 1-ND mode couples with lateral motion, every 0-ND mode with torsion.
         for m in r.flexible() {
-            match m.nodal_diameter {
-                Some(1) => assert_eq!(m.couples_with, Some(Coupling::Lateral), "n = {n}"),
-                Some(0) => assert_eq!(m.couples_with, Some(Coupling::Torsion), "n = {n}"),
-                Some(_) => assert_eq!(m.couples_with, Some(Coupling::None), "n = {n}"),
+            match m.nodal_diameter() {
+                Some(1) => assert_eq!(m.couples_with(), Some(Coupling::Lateral), "n = {n}"),
+                Some(0) => assert_eq!(m.couples_with(), Some(Coupling::Torsion), "n = {n}"),
+                Some(_) => assert_eq!(m.couples_with(), Some(Coupling::None), "n = {n}"),
                 None => {}
             }
         }
@@ -314,7 +314,7 @@ fn coupling_rule_on_four_five_and_six_blades() {
 fn two_blades_need_floquet() {
     let sys = system(ROTOR, 2, 2);
     let r = bladed_modal(&sys, 300.0, &opts(MethodChoice::Auto, 8)).unwrap();
-    assert_eq!(r.method, BladedMethod::Floquet);
+    assert_eq!(r.method(), Some(BladedMethod::Floquet));
     assert!(bladed_modal(&sys, 300.0, &opts(MethodChoice::Coleman, 8)).is_err());
     // The Floquet path reports the rotor-dominated lateral modes too, each with an
     // integration error estimate far below the frequency.
@@ -324,7 +324,10 @@ fn two_blades_need_floquet() {
         .collect();
     assert!(!lateral.is_empty());
     for m in r.flexible() {
-        assert!(m.error_estimate_rad_s.unwrap() < 1e-6 * m.natural_frequency_rad_s);
+        assert!(
+            m.blades.as_ref().unwrap().error_estimate_rad_s.unwrap()
+                < 1e-6 * m.natural_frequency_rad_s
+        );
     }
 }
 
@@ -340,7 +343,7 @@ fn zero_speed_coleman_equals_the_plain_eigenproblem() {
     );
     let a = coleman(&sys, 0.0, 30);
     let b = bladed_modal(&sys, 0.0, &opts(MethodChoice::Floquet, 30)).unwrap();
-    assert_eq!(b.method, BladedMethod::Eigen);
+    assert_eq!(b.method(), Some(BladedMethod::Eigen));
     assert_eq!(a.modes.len(), b.modes.len());
     for (x, y) in a.modes.iter().zip(&b.modes) {
         let d = (x.eigenvalue_re - y.eigenvalue_re).hypot(x.eigenvalue_im - y.eigenvalue_im);
@@ -446,10 +449,10 @@ fn floquet_keeps_eccentricity_and_coleman_notes_it() {
         phase: 0.3,
     });
     let c = bladed_modal(&sys, 300.0, &opts(MethodChoice::Auto, 8)).unwrap();
-    assert_eq!(c.method, BladedMethod::Coleman);
-    assert!(c.notes.iter().any(|n| n.contains("eccentric")));
+    assert_eq!(c.method(), Some(BladedMethod::Coleman));
+    assert!(c.notes().iter().any(|n| n.contains("eccentric")));
     let f = bladed_modal(&sys, 300.0, &opts(MethodChoice::Floquet, 8)).unwrap();
-    assert_eq!(f.method, BladedMethod::Floquet);
+    assert_eq!(f.method(), Some(BladedMethod::Floquet));
     // A 1 mm eccentricity of the 2 kg disk barely moves the modes (the periodic coupling is
     // of order m e / √(m J)), but it does move them: the Floquet path sees it.
     let mut diff = 0.0f64;
@@ -506,7 +509,7 @@ fn campbell_tracks_the_split_of_the_one_nodal_diameter_pair() {
     assert!(nd1.len() >= 2);
 }
 
-fn print(r: &BladedModalResult) {
+fn print(r: &ModalResult) {
     for m in &r.modes {
         println!(
             "{:12.4} {:10.3e} {:?} {:?} nd={:?} {:?} {:?} pur={:.4} err={:?}",
@@ -514,11 +517,11 @@ fn print(r: &BladedModalResult) {
             m.eigenvalue_re,
             m.kind,
             m.whirl,
-            m.nodal_diameter,
-            m.couples_with,
-            m.frame,
-            m.harmonic_purity,
-            m.error_estimate_rad_s
+            m.nodal_diameter(),
+            m.couples_with(),
+            m.frame(),
+            m.blades.as_ref().unwrap().harmonic_purity,
+            m.blades.as_ref().unwrap().error_estimate_rad_s
         );
     }
 }
@@ -538,13 +541,13 @@ fn debug_print() {
             },
         )
         .unwrap();
-        println!("{:?} {:?} {:?}", r.method, r.notes, t.elapsed());
+        println!("{:?} {:?} {:?}", r.method(), r.notes(), t.elapsed());
         print(&r);
     }
 }
 
 /// Largest relative distance |λ_a − λ_b| / |λ_a| from each mode of `a` to the nearest of `b`.
-fn worst_lambda(a: &BladedModalResult, b: &BladedModalResult) -> f64 {
+fn worst_lambda(a: &ModalResult, b: &ModalResult) -> f64 {
     a.modes
         .iter()
         .map(|x| {
@@ -577,12 +580,15 @@ fn reduced_floquet_agrees_with_full_floquet_and_coleman() {
     let (full, t_full) = run(false, 10);
     assert_eq!(full.modes.len(), c.modes.len());
     let (red, t_red) = run(true, 10);
-    assert!(red.notes.iter().any(|n| n.contains("basis of the lowest")));
+    assert!(red
+        .notes()
+        .iter()
+        .any(|n| n.contains("basis of the lowest")));
     assert_eq!(red.modes.len(), c.modes.len());
     let (d_full, d_col) = (worst_lambda(&red, &full), worst_lambda(&red, &c));
     println!(
         "reduced Floquet vs full {d_full:e}, vs Coleman {d_col:e}; {t_red:.2} s vs {t_full:.2} s; {:?}",
-        red.notes
+        red.notes()
     );
     // 1e-6: the integration's own accuracy requirement (exponents with an estimated relative
     // error above 1e-6 are dropped); truncation must not be the larger error.
@@ -595,7 +601,7 @@ fn reduced_floquet_agrees_with_full_floquet_and_coleman() {
     );
     for (x, y) in red.modes.iter().zip(&c.modes) {
         assert_eq!(x.kind, y.kind);
-        assert_eq!(x.nodal_diameter, y.nodal_diameter);
+        assert_eq!(x.nodal_diameter(), y.nodal_diameter());
     }
     let mut o = opts(MethodChoice::Floquet, 10);
     o.floquet.basis_cutoff = 0.5;

@@ -5,8 +5,8 @@
 //!
 //! A mode's frequency depends on the frame it is measured in: rotor coordinates (inertial)
 //! and blade coordinates (rotating) see harmonics that differ by multiples of Ω. Each track
-//! takes the frame its modes are mostly measured in ([`BladedMode::frame`]) and reports its
-//! frequency in that frame at every speed ([`BladedMode::frequency_in`]), so a coupled mode
+//! takes the frame its modes are mostly measured in ([`Mode::frame`]) and reports its
+//! frequency in that frame at every speed ([`Mode::frequency_in`]), so a coupled mode
 //! whose dominant coordinates change along the sweep does not jump by Ω.
 
 mod critical;
@@ -17,11 +17,9 @@ use serde::Serialize;
 
 pub use critical::BladedCriticalSpeed;
 
-use super::bladed_modal::{
-    bladed_modal, BladedMethod, BladedModalOptions, BladedModalResult, BladedMode, Coupling, Frame,
-};
+use super::bladed_modal::{bladed_modal, BladedModalOptions};
 use super::campbell::majority;
-use super::modal::{ModeKind, Whirl};
+use super::modal::{BladedMethod, Coupling, Frame, ModalResult, Mode, ModeKind, Whirl};
 use crate::assembly::bladed::BladedSystem;
 use crate::error::{Error, Result};
 
@@ -129,12 +127,12 @@ pub(crate) struct Solve<'a> {
 
 impl Solve<'_> {
     /// The modal result at `speed`.
-    fn result(&self, speed: f64) -> Result<BladedModalResult> {
+    fn result(&self, speed: f64) -> Result<ModalResult> {
         (self.build)(speed).and_then(|sys| bladed_modal(&sys, speed, &self.modal))
     }
 
     /// The flexible modes at `speed`.
-    fn flexible(&self, speed: f64) -> Result<Vec<BladedMode>> {
+    fn flexible(&self, speed: f64) -> Result<Vec<Mode>> {
         Ok(self.result(speed)?.flexible().cloned().collect())
     }
 }
@@ -170,7 +168,7 @@ pub fn bladed_campbell_with(
     let mut mo = opts.modal.clone();
     mo.n_modes = Some(nt + 6);
     let solve = Solve { build, modal: mo };
-    let results: Vec<BladedModalResult> = speeds
+    let results: Vec<ModalResult> = speeds
         .par_iter()
         .map(|&s| {
             let r = solve.result(s);
@@ -178,7 +176,7 @@ pub fn bladed_campbell_with(
             r
         })
         .collect::<Result<_>>()?;
-    let flex: Vec<Vec<BladedMode>> = results
+    let flex: Vec<Vec<Mode>> = results
         .iter()
         .map(|r| r.flexible().cloned().collect())
         .collect();
@@ -195,7 +193,7 @@ pub fn bladed_campbell_with(
         critical::crossings(&solve, speeds, &tracked.modes, &modes, opts, n_blades)?;
     let mut notes: Vec<String> = Vec::new();
     for r in &results {
-        for n in &r.notes {
+        for n in r.notes() {
             // Step counts differ per speed: keep the first of each kind of note.
             let head: String = n.chars().take(24).collect();
             if !notes.iter().any(|x| x.starts_with(&head)) {
@@ -222,7 +220,10 @@ pub fn bladed_campbell_with(
     inserted.sort_by(f64::total_cmp);
     Ok(BladedCampbellResult {
         speeds_rad_s: speeds.to_vec(),
-        methods: results.iter().map(|r| r.method).collect(),
+        methods: results
+            .iter()
+            .map(|r| r.method().unwrap_or(BladedMethod::Eigen))
+            .collect(),
         notes,
         modes,
         subdivision_speeds_rad_s: inserted,
@@ -238,8 +239,8 @@ fn common_blade_count(build: &Build<'_>, speed: f64) -> Option<usize> {
 }
 
 /// The track of modes `ms` (one per speed) in the frame most of them are measured in.
-fn summarize(speeds: &[f64], ms: &[BladedMode], min_mac: f64) -> BladedTrack {
-    let frame = majority(ms.iter().map(|m| m.frame), ms[0].frame);
+fn summarize(speeds: &[f64], ms: &[Mode], min_mac: f64) -> BladedTrack {
+    let frame = majority(ms.iter().map(|m| m.frame()), ms[0].frame());
     let moving = speeds
         .iter()
         .zip(ms)
@@ -248,8 +249,12 @@ fn summarize(speeds: &[f64], ms: &[BladedMode], min_mac: f64) -> BladedTrack {
     let at: Vec<(f64, Frame)> = ms.iter().map(|m| m.frequency_or_own(frame)).collect();
     BladedTrack {
         kind: majority(ms.iter().map(|m| m.kind), ms[0].kind),
-        nodal_diameter: majority(ms.iter().map(|m| m.nodal_diameter), None),
-        couples_with: majority(ms.iter().map(|m| m.couples_with), None),
+        nodal_diameter: majority(ms.iter().map(|m| m.nodal_diameter()), None),
+        couples_with: majority(
+            ms.iter()
+                .map(|m| m.blades.as_ref().and_then(|b| b.couples_with)),
+            None,
+        ),
         whirl: majority(moving, ms[0].whirl),
         frame,
         damped_frequency_rad_s: at.iter().map(|a| a.0).collect(),
@@ -264,11 +269,11 @@ fn summarize(speeds: &[f64], ms: &[BladedMode], min_mac: f64) -> BladedTrack {
             .map(|(m, a)| log_dec(m.eigenvalue_re, a.0))
             .collect(),
         frame_at: at.iter().map(|a| a.1).collect(),
-        inertial_frequency_rad_s: ms.iter().map(|m| m.inertial_frequency_rad_s).collect(),
-        rotating_frequency_rad_s: ms.iter().map(|m| m.rotating_frequency_rad_s).collect(),
+        inertial_frequency_rad_s: ms.iter().map(|m| m.frequency_in(Frame::Inertial)).collect(),
+        rotating_frequency_rad_s: ms.iter().map(|m| m.frequency_in(Frame::Rotating)).collect(),
         kind_at: ms.iter().map(|m| m.kind).collect(),
-        nodal_diameter_at: ms.iter().map(|m| m.nodal_diameter).collect(),
-        blade_energy_fraction: ms.iter().map(|m| m.blade_energy_fraction).collect(),
+        nodal_diameter_at: ms.iter().map(|m| m.nodal_diameter()).collect(),
+        blade_energy_fraction: ms.iter().map(|m| m.blade_energy_fraction()).collect(),
         min_mac: (min_mac * 1e6).round() / 1e6,
     }
 }

@@ -11,12 +11,12 @@
 pub(crate) mod classify;
 pub(crate) mod types;
 
-pub use types::{
-    BladedMethod, BladedModalOptions, BladedModalResult, BladedMode, Coupling, Frame, MethodChoice,
-};
+pub use super::modal::{BladedMethod, Coupling, Frame, MethodChoice};
+pub use types::BladedModalOptions;
 
 use super::coleman;
 use super::floquet;
+use super::modal::ModalResult;
 use crate::assembly::bladed::BladedSystem;
 use crate::error::{Error, Result};
 
@@ -25,7 +25,7 @@ pub fn bladed_modal(
     sys: &BladedSystem,
     speed: f64,
     opts: &BladedModalOptions,
-) -> Result<BladedModalResult> {
+) -> Result<ModalResult> {
     if !speed.is_finite() {
         return Err(Error::Argument(format!(
             "bladed modal: speed = {speed}: must be a finite number (rad/s)"

@@ -10,8 +10,8 @@
 use faer::{c64, Mat};
 
 use super::bladed_modal::classify::{classify, finish, Weights};
-use super::bladed_modal::types::{BladedMethod, BladedModalResult};
 use super::modal::frequency_scale;
+use super::modal::{BladedMethod, BladedSolution, ModalResult};
 use crate::assembly::bladed::BladedSystem;
 use crate::error::Result;
 use crate::linalg::eig::block_quadratic_eigen;
@@ -304,7 +304,7 @@ pub(crate) fn coleman_modal(
     sys: &BladedSystem,
     speed: f64,
     n_modes: Option<usize>,
-) -> Result<BladedModalResult> {
+) -> Result<ModalResult> {
     let cm = coleman_matrices(sys, speed);
     let eig = block_quadratic_eigen(&cm.m, &cm.c, &cm.k)?;
     let w = Weights::new(sys, speed);
@@ -347,10 +347,12 @@ pub(crate) fn coleman_modal(
                 .to_string(),
         );
     }
-    Ok(BladedModalResult {
+    Ok(ModalResult {
         speed_rad_s: speed,
-        method: BladedMethod::Coleman,
-        notes,
+        bladed: Some(BladedSolution {
+            method: BladedMethod::Coleman,
+            notes,
+        }),
         modes: finish(modes, rigid_tol, n_modes),
     })
 }

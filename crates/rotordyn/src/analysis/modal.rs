@@ -1,88 +1,16 @@
 //! Modal analysis at one speed: complex eigenvalues, frequencies, damping, whirl and mode kind.
 
 use faer::{c64, Mat};
-use serde::Serialize;
 
 use super::solver::EigenSolver;
 use crate::assembly::{Dof, DofGroup, DofMap, RotorSystem};
 use crate::error::Result;
 
-/// Direction of whirl of a lateral mode relative to the spin (+z, x toward y).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Whirl {
-    /// Every node whirls with the spin.
-    Forward,
-    /// Every node whirls against the spin.
-    Backward,
-    /// Nodes disagree (some whirl forward, others backward, or the orbits are lines).
-    Mixed,
-    /// No whirl: a torsional or axial mode, or a repeated pair at standstill.
-    None,
-}
+mod blades;
+mod types;
 
-/// What kind of motion dominates a mode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ModeKind {
-    /// Bending of the shaft.
-    Lateral,
-    /// Twist about the spin axis.
-    Torsional,
-    /// Motion along the spin axis.
-    Axial,
-    /// Blade-dominated.
-    Blade,
-    /// A flexible disk's own mode (90 % of the kinetic energy in the disk's ring DOFs).
-    Disk,
-    /// No group holds 90 % of the kinetic energy.
-    Coupled,
-}
-
-/// One mode at one speed.
-#[derive(Debug, Clone, Serialize)]
-pub struct Mode {
-    /// Real part of the eigenvalue λ, 1/s.
-    pub eigenvalue_re: f64,
-    /// Imaginary part of the eigenvalue λ, rad/s.
-    pub eigenvalue_im: f64,
-    /// Natural frequency |λ|, rad/s.
-    pub natural_frequency_rad_s: f64,
-    /// Damped frequency Im λ, rad/s.
-    pub damped_frequency_rad_s: f64,
-    /// Damping ratio ζ = −Re λ / |λ|.
-    pub damping_ratio: f64,
-    /// Logarithmic decrement δ = 2πζ/√(1−ζ²).
-    pub log_dec: f64,
-    /// Whirl direction.
-    pub whirl: Whirl,
-    /// Dominant motion.
-    pub kind: ModeKind,
-    /// A rigid-body (zero-frequency) mode.
-    pub rigid_body: bool,
-    /// Nodal diameters of the flexible-disk harmonic holding most of the disk's energy, when
-    /// the disks hold at least 10 % of the mode's kinetic energy.
-    pub nodal_diameters: Option<usize>,
-    /// Displacement shape (global DOF order), largest component scaled to 1.
-    #[serde(skip)]
-    pub shape: Vec<c64>,
-}
-
-/// All modes at one speed, sorted by natural frequency (rigid-body modes first).
-#[derive(Debug, Clone, Serialize)]
-pub struct ModalResult {
-    /// Rotor speed, rad/s.
-    pub speed_rad_s: f64,
-    /// The modes.
-    pub modes: Vec<Mode>,
-}
-
-/// Options of [`modal`].
-#[derive(Debug, Clone, Default)]
-pub struct ModalOptions {
-    /// Keep only the lowest `n` modes (after rigid-body modes); `None` keeps all.
-    pub n_modes: Option<usize>,
-}
+pub use blades::{BladeMotion, BladedMethod, BladedSolution, Coupling, Frame, MethodChoice};
+pub use types::{ModalOptions, ModalResult, Mode, ModeKind, Whirl};
 
 /// Kinetic-energy fractions of a shape in the lateral, torsion, axial and disk groups.
 fn group_fractions(shape: &[c64], groups: &[DofGroup], mdiag: &[f64]) -> [f64; 4] {
@@ -266,6 +194,7 @@ pub fn make_mode(
         kind,
         rigid_body: rigid,
         nodal_diameters,
+        blades: None,
         shape,
     }
 }
@@ -347,6 +276,7 @@ pub fn modal_with(
     resolve_repeated_pairs(&mut modes, speed, &xy);
     Ok(ModalResult {
         speed_rad_s: speed,
+        bladed: None,
         modes,
     })
 }
@@ -423,12 +353,5 @@ pub(crate) fn resolve_repeated_pairs<T: PairedMode>(
             }
         }
         i += 2;
-    }
-}
-
-impl ModalResult {
-    /// The modes that are not rigid-body modes.
-    pub fn flexible(&self) -> impl Iterator<Item = &Mode> {
-        self.modes.iter().filter(|m| !m.rigid_body)
     }
 }

@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use crate::analysis::bladed_campbell::{BladedCampbellResult, BladedCriticalSpeed};
-use crate::analysis::bladed_modal::{BladedModalResult, BladedMode, Coupling, Frame};
+use crate::analysis::modal::{Coupling, Frame, ModalResult, Mode};
 use crate::analysis::ModeKind;
 use crate::output::svg::{palette, Chart, Marker, Series, Stroke, Style};
 use crate::output::table;
@@ -38,15 +38,15 @@ pub fn frame_name(f: Frame) -> &'static str {
     }
 }
 
-fn method_name(r: &BladedModalResult) -> String {
-    serde_json::to_value(r.method)
+fn method_name(r: &ModalResult) -> String {
+    serde_json::to_value(r.method())
         .ok()
         .and_then(|v| v.as_str().map(str::to_string))
         .unwrap_or_default()
 }
 
 /// Table of the bladed modes at one speed.
-pub fn modal_table(r: &BladedModalResult) -> String {
+pub fn modal_table(r: &ModalResult) -> String {
     let rows: Vec<Vec<String>> = r
         .modes
         .iter()
@@ -59,7 +59,7 @@ pub fn modal_table(r: &BladedModalResult) -> String {
         r.speed_rad_s,
         method_name(r)
     );
-    for n in &r.notes {
+    for n in r.notes() {
         let _ = writeln!(s, "note: {n}");
     }
     s.push_str(&table::render(
@@ -71,7 +71,7 @@ pub fn modal_table(r: &BladedModalResult) -> String {
     s
 }
 
-fn mode_row(i: usize, m: &BladedMode) -> Vec<String> {
+fn mode_row(i: usize, m: &Mode) -> Vec<String> {
     vec![
         i.to_string(),
         table::fixed(m.damped_frequency_rad_s * HZ, 3),
@@ -81,16 +81,20 @@ fn mode_row(i: usize, m: &BladedMode) -> Vec<String> {
         if m.rigid_body {
             "rigid".to_string()
         } else {
-            kind_label(m.kind, m.nodal_diameter, m.couples_with)
+            kind_label(
+                m.kind,
+                m.nodal_diameter(),
+                m.blades.as_ref().and_then(|b| b.couples_with),
+            )
         },
         table::whirl_name(m.whirl).to_string(),
-        frame_name(m.frame).to_string(),
-        table::fixed(100.0 * m.blade_energy_fraction, 1),
+        frame_name(m.frame()).to_string(),
+        table::fixed(100.0 * m.blade_energy_fraction(), 1),
     ]
 }
 
 /// CSV of the bladed modes at one speed.
-pub fn modal_csv(r: &BladedModalResult) -> String {
+pub fn modal_csv(r: &ModalResult) -> String {
     let mut s = String::from(
         "mode,frequency_rad_s,frequency_hz,natural_frequency_rad_s,damping_ratio,log_dec,kind,nodal_diameter,couples_with,whirl,frame,blade_energy_fraction,rigid,inertial_frequency_rad_s,rotating_frequency_rad_s\n",
     );
@@ -104,18 +108,22 @@ pub fn modal_csv(r: &BladedModalResult) -> String {
             m.damping_ratio,
             m.log_dec,
             table::kind_name(m.kind),
-            m.nodal_diameter.map(|d| d.to_string()).unwrap_or_default(),
-            m.couples_with
+            m.nodal_diameter()
+                .map(|d| d.to_string())
+                .unwrap_or_default(),
+            m.blades
+                .as_ref()
+                .and_then(|b| b.couples_with)
                 .map(|c| coupling_name(c).trim_start_matches('+').to_string())
                 .unwrap_or_default(),
             table::whirl_name(m.whirl),
-            frame_name(m.frame),
-            m.blade_energy_fraction,
+            frame_name(m.frame()),
+            m.blade_energy_fraction(),
             m.rigid_body,
-            m.inertial_frequency_rad_s
+            m.frequency_in(Frame::Inertial)
                 .map(|f| f.to_string())
                 .unwrap_or_default(),
-            m.rotating_frequency_rad_s
+            m.frequency_in(Frame::Rotating)
                 .map(|f| f.to_string())
                 .unwrap_or_default()
         );
@@ -329,12 +337,16 @@ pub fn campbell_svg(c: &BladedCampbellResult, orders: &[f64]) -> String {
 }
 
 /// Title of a bladed mode-shape plot.
-pub fn mode_title(i: usize, m: &BladedMode, speed_rad_s: f64) -> String {
+pub fn mode_title(i: usize, m: &Mode, speed_rad_s: f64) -> String {
     format!(
         "Mode {i}: {:.2} Hz ({} frame), {}, {}, at {:.0} rpm",
         m.damped_frequency_rad_s * HZ,
-        frame_name(m.frame),
-        kind_label(m.kind, m.nodal_diameter, m.couples_with),
+        frame_name(m.frame()),
+        kind_label(
+            m.kind,
+            m.nodal_diameter(),
+            m.blades.as_ref().and_then(|b| b.couples_with)
+        ),
         table::whirl_name(m.whirl),
         units::rad_s_to_rpm(speed_rad_s)
     )

@@ -10,7 +10,7 @@ use faer::c64;
 
 use super::plots::mode_shape_svg;
 use super::svg::{escape_xml, palette, Chart, Marker, Series, Stroke, Style};
-use crate::analysis::bladed_modal::BladedMode;
+use crate::analysis::modal::Mode;
 use crate::assembly::bladed::BladedSystem;
 use crate::assembly::DofMap;
 
@@ -25,12 +25,7 @@ pub enum RotorView<'a> {
 }
 
 /// The mode `mode` of `sys` as one SVG: rotor panel, disk view, blade tips.
-pub fn bladed_mode_svg(
-    title: &str,
-    sys: &BladedSystem,
-    mode: &BladedMode,
-    rotor: RotorView,
-) -> String {
+pub fn bladed_mode_svg(title: &str, sys: &BladedSystem, mode: &Mode, rotor: RotorView) -> String {
     let nr = sys.n_rotor();
     let shape = &mode.shape;
     let rotor_svg = match rotor {

@@ -12,9 +12,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::{log_dec, BladedCampbellOptions, BladedTrack, Solve};
-use crate::analysis::bladed_modal::{BladedMode, Frame};
 use crate::analysis::campbell::{mac, Illinois};
-use crate::analysis::modal::{ModeKind, Whirl};
+use crate::analysis::modal::{Frame, Mode, ModeKind, Whirl};
 use crate::error::Result;
 
 /// A frequency within this share of the mode's energy is not reported in a frame (unless it
@@ -60,10 +59,10 @@ pub struct BladedCriticalSpeed {
 }
 
 /// Share of the mode's energy in the coordinates of `frame`.
-fn share(m: &BladedMode, frame: Frame) -> f64 {
+fn share(m: &Mode, frame: Frame) -> f64 {
     match frame {
-        Frame::Inertial => 1.0 - m.blade_energy_fraction,
-        Frame::Rotating => m.blade_energy_fraction,
+        Frame::Inertial => 1.0 - m.blade_energy_fraction(),
+        Frame::Rotating => m.blade_energy_fraction(),
     }
 }
 
@@ -81,7 +80,7 @@ struct Job {
 pub(super) fn crossings(
     solve: &Solve<'_>,
     speeds: &[f64],
-    modes: &[Vec<BladedMode>],
+    modes: &[Vec<Mode>],
     tracks: &[BladedTrack],
     opts: &BladedCampbellOptions,
     n_blades: Option<usize>,
@@ -98,9 +97,9 @@ pub(super) fn crossings(
                     }
                     // Collective (0-ND) and torsional motion has the same frequency in both
                     // frames: reported once, in the track's frame.
-                    let same = |m: &BladedMode| match (
-                        m.inertial_frequency_rad_s,
-                        m.rotating_frequency_rad_s,
+                    let same = |m: &Mode| match (
+                        m.frequency_in(Frame::Inertial),
+                        m.frequency_in(Frame::Rotating),
                     ) {
                         (Some(a), Some(b)) => (a - b).abs() <= 1e-12 * a.abs().max(b.abs()),
                         _ => false,
@@ -149,14 +148,14 @@ pub(super) fn crossings(
                 frequency_rad_s: f,
                 mode: j.track,
                 kind: m.kind,
-                nodal_diameter: m.nodal_diameter,
+                nodal_diameter: m.nodal_diameter(),
                 whirl: m.whirl,
                 log_dec: log_dec(m.eigenvalue_re, f),
                 engine_order_match: engine_order_match(
                     j.frame,
                     j.order,
                     n_blades,
-                    m.nodal_diameter,
+                    m.nodal_diameter(),
                 ),
                 residual_rad_s: g.abs(),
                 converged,
@@ -185,23 +184,19 @@ pub fn engine_order_match(
 /// Root of g(Ω) = f_frame(Ω) − kΩ between the bracket ends, by the Illinois variant of regula
 /// falsi on the modal solution, following the mode by MAC to `reference`.
 /// Returns (speed, mode, residual, converged).
-fn refine(
-    solve: &Solve<'_>,
-    j: &Job,
-    reference: &BladedMode,
-) -> Result<(f64, BladedMode, f64, bool)> {
-    let pick = |w: f64| -> Result<Option<(BladedMode, f64)>> {
+fn refine(solve: &Solve<'_>, j: &Job, reference: &Mode) -> Result<(f64, Mode, f64, bool)> {
+    let pick = |w: f64| -> Result<Option<(Mode, f64)>> {
         let modes = solve.flexible(w)?;
         Ok(modes
             .into_iter()
             .filter_map(|m| m.frequency_in(j.frame).map(|f| (m, f)))
             .max_by(|x, y| {
-                mac(&x.0.weighted_shape, &reference.weighted_shape)
-                    .total_cmp(&mac(&y.0.weighted_shape, &reference.weighted_shape))
+                mac(x.0.tracking_shape(), reference.tracking_shape())
+                    .total_cmp(&mac(y.0.tracking_shape(), reference.tracking_shape()))
             }))
     };
     let mut bracket = Illinois::new(j.a, j.b);
-    let mut best: Option<(f64, BladedMode, f64)> = None;
+    let mut best: Option<(f64, Mode, f64)> = None;
     for _ in 0..40 {
         let w = bracket.next_point();
         let Some((m, f)) = pick(w)? else { break };

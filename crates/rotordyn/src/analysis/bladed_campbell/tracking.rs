@@ -5,8 +5,8 @@
 use faer::c64;
 
 use super::{BladedCampbellOptions, Solve};
-use crate::analysis::bladed_modal::BladedMode;
 use crate::analysis::campbell::{greedy_assign, mac};
+use crate::analysis::modal::Mode;
 use crate::error::{Error, Result};
 
 /// Modes closer than this relative frequency are one (near-)degenerate group: their
@@ -17,7 +17,7 @@ const DEGENERATE: f64 = 1e-5;
 /// Tracked modes: per track, the mode at each speed of the grid.
 pub(super) struct Tracked {
     /// Per track, one mode per speed.
-    pub modes: Vec<Vec<BladedMode>>,
+    pub modes: Vec<Vec<Mode>>,
     /// Per track, the lowest MAC between consecutive (sub)speeds.
     pub min_mac: Vec<f64>,
     /// Extra speeds solved.
@@ -30,7 +30,7 @@ pub(super) struct Tracked {
 pub(super) fn track(
     solve: &Solve<'_>,
     speeds: &[f64],
-    flex: &[Vec<BladedMode>],
+    flex: &[Vec<Mode>],
     nt: usize,
     opts: &BladedCampbellOptions,
 ) -> Result<Tracked> {
@@ -40,7 +40,7 @@ pub(super) fn track(
         inserted: vec![],
         unresolved: vec![],
     };
-    let mut cur: Vec<BladedMode> = flex[0][..nt].to_vec();
+    let mut cur: Vec<Mode> = flex[0][..nt].to_vec();
     for s in 1..speeds.len() {
         let a = follow(
             solve,
@@ -65,9 +65,9 @@ pub(super) fn track(
 fn follow(
     solve: &Solve<'_>,
     opts: &BladedCampbellOptions,
-    prev: &[BladedMode],
+    prev: &[Mode],
     (lo, hi): (f64, f64),
-    cands: &[BladedMode],
+    cands: &[Mode],
     depth: usize,
     out: &mut Tracked,
 ) -> Result<Vec<(usize, f64)>> {
@@ -97,7 +97,7 @@ fn follow(
     }
     out.inserted.push(mid);
     let am = follow(solve, opts, prev, (lo, mid), &mid_modes, depth + 1, out)?;
-    let at_mid: Vec<BladedMode> = am.iter().map(|&(c, _)| mid_modes[c].clone()).collect();
+    let at_mid: Vec<Mode> = am.iter().map(|&(c, _)| mid_modes[c].clone()).collect();
     let ah = follow(solve, opts, &at_mid, (mid, hi), cands, depth + 1, out)?;
     Ok(am
         .iter()
@@ -108,22 +108,22 @@ fn follow(
 
 /// Assigns candidates to tracks by descending MAC, ties broken by frequency closeness in the
 /// frame of the previous mode.
-fn assign(prev: &[BladedMode], cands: &[BladedMode]) -> Vec<(usize, f64)> {
+fn assign(prev: &[Mode], cands: &[Mode]) -> Vec<(usize, f64)> {
     let mut pairs: Vec<(f64, f64, usize, usize)> = Vec::with_capacity(prev.len() * cands.len());
     for (t, p) in prev.iter().enumerate() {
         let fp = p.damped_frequency_rad_s;
         for (c, q) in cands.iter().enumerate() {
-            let m = if p.weighted_shape.len() == q.weighted_shape.len() {
-                mac(&p.weighted_shape, &q.weighted_shape)
+            let m = if p.tracking_shape().len() == q.tracking_shape().len() {
+                mac(p.tracking_shape(), q.tracking_shape())
             } else {
                 0.0
             };
             // Compared in the same frame: a coupled mode whose dominant coordinates change
             // is not penalised by the Ω between its frames.
-            let fq = q.frequency_or_own(p.frame).0;
+            let fq = q.frequency_or_own(p.frame()).0;
             let df = (fp - fq).abs() / fp.max(1e-12);
             // Same labels help when MAC is ambiguous (degenerate pairs).
-            let same = (p.kind == q.kind && p.nodal_diameter == q.nodal_diameter) as u8 as f64;
+            let same = (p.kind == q.kind && p.nodal_diameter() == q.nodal_diameter()) as u8 as f64;
             // Degenerate pairs at standstill leave MAC near 0.5: frequency closeness decides
             // between such candidates, and a jump to a far frequency is never preferred.
             pairs.push((m - 0.5 * df.min(1.0) + 0.02 * same, m, t, c));
@@ -134,21 +134,21 @@ fn assign(prev: &[BladedMode], cands: &[BladedMode]) -> Vec<(usize, f64)> {
 
 /// MAC of track `t` with its candidate `c`, the (near-)degenerate groups on either side
 /// compared as subspaces.
-fn confidence(prev: &[BladedMode], cands: &[BladedMode], t: usize, c: usize, m: f64) -> f64 {
+fn confidence(prev: &[Mode], cands: &[Mode], t: usize, c: usize, m: f64) -> f64 {
     if m >= 0.999 {
         return m;
     }
-    let (p, q) = (&prev[t].weighted_shape, &cands[c].weighted_shape);
+    let (p, q) = (prev[t].tracking_shape(), cands[c].tracking_shape());
     m.max(subspace_mac(q, &group(prev, t)))
         .max(subspace_mac(p, &group(cands, c)))
 }
 
 /// Shapes of the modes of `set` within [`DEGENERATE`] of the frequency of mode `i`.
-fn group(set: &[BladedMode], i: usize) -> Vec<&[c64]> {
+fn group(set: &[Mode], i: usize) -> Vec<&[c64]> {
     let f = set[i].natural_frequency_rad_s;
     set.iter()
         .filter(|x| (x.natural_frequency_rad_s - f).abs() <= DEGENERATE * f)
-        .map(|x| x.weighted_shape.as_slice())
+        .map(|x| x.tracking_shape())
         .collect()
 }
 

@@ -3,8 +3,9 @@
 
 use faer::c64;
 
-use super::types::{BladedMode, Coupling, Frame};
-use crate::analysis::modal::{node_whirl, normalize_shape, ModeKind, Whirl};
+use crate::analysis::modal::{
+    node_whirl, normalize_shape, BladeMotion, Coupling, Frame, Mode, ModeKind, Whirl,
+};
 use crate::assembly::bladed::BladedSystem;
 
 /// Mass weights of the original coordinates used to compare components of a mode.
@@ -144,7 +145,7 @@ pub(crate) fn classify(
     speed: f64,
     comps: &[(i32, Vec<c64>)],
     real_solution: bool,
-) -> Option<(BladedMode, f64)> {
+) -> Option<(Mode, f64)> {
     let mut nd = vec![0.0; nd_len(sys)];
     let mut tot = [0.0; 3];
     let mut best = (0usize, -1.0);
@@ -241,7 +242,7 @@ pub(crate) fn classify(
     normalize_shape(&mut shape);
     let weighted_shape = mass_weighted(sys, w, &shape);
     let wn = lam.norm();
-    let mode = BladedMode {
+    let mode = Mode {
         eigenvalue_re: lam.re,
         eigenvalue_im: lam.im,
         natural_frequency_rad_s: wn,
@@ -255,21 +256,24 @@ pub(crate) fn classify(
         whirl,
         kind,
         rigid_body: false,
-        blade_energy_fraction: frac[2],
-        nodal_diameter,
-        couples_with,
-        frame: if dom_blade {
-            Frame::Rotating
-        } else {
-            Frame::Inertial
-        },
-        harmonic_purity: best.1 / all,
-        // A component at a negative frequency is, with its conjugate, a motion at |f|.
-        inertial_frequency_rad_s: (frac[0] + frac[1] >= 1e-8).then_some(rotor_freq.abs()),
-        rotating_frequency_rad_s: (frac[2] >= 1e-8).then_some(blade_freq.abs()),
-        error_estimate_rad_s: None,
+        nodal_diameters: None,
+        blades: Some(BladeMotion {
+            blade_energy_fraction: frac[2],
+            nodal_diameter,
+            couples_with,
+            frame: if dom_blade {
+                Frame::Rotating
+            } else {
+                Frame::Inertial
+            },
+            harmonic_purity: best.1 / all,
+            // A component at a negative frequency is, with its conjugate, a motion at |f|.
+            inertial_frequency_rad_s: (frac[0] + frac[1] >= 1e-8).then_some(rotor_freq.abs()),
+            rotating_frequency_rad_s: (frac[2] >= 1e-8).then_some(blade_freq.abs()),
+            error_estimate_rad_s: None,
+            weighted_shape,
+        }),
         shape,
-        weighted_shape,
     };
     Some((mode, all))
 }
@@ -293,10 +297,13 @@ fn mass_weighted(sys: &BladedSystem, w: &Weights, z: &[c64]) -> Vec<c64> {
 
 /// Recomputes each mode's mass-weighted shape from its shape (after repeated pairs were
 /// recombined).
-pub(crate) fn reweight(sys: &BladedSystem, speed: f64, modes: &mut [BladedMode]) {
+pub(crate) fn reweight(sys: &BladedSystem, speed: f64, modes: &mut [Mode]) {
     let w = Weights::new(sys, speed);
     for m in modes {
-        m.weighted_shape = mass_weighted(sys, &w, &m.shape);
+        let ws = mass_weighted(sys, &w, &m.shape);
+        if let Some(b) = &mut m.blades {
+            b.weighted_shape = ws;
+        }
     }
 }
 
@@ -331,13 +338,9 @@ fn whirl_of(w: &Weights, p: &[c64], freq: f64) -> Whirl {
 
 /// Sorts modes, marks rigid-body modes (|λ| below `rigid_tol`; a double zero of the
 /// first-order form counts once), drops non-oscillating flexible ones and truncates.
-pub(crate) fn finish(
-    mut modes: Vec<BladedMode>,
-    rigid_tol: f64,
-    n_modes: Option<usize>,
-) -> Vec<BladedMode> {
-    let mut rigid: Vec<BladedMode> = Vec::new();
-    let mut osc: Vec<BladedMode> = Vec::new();
+pub(crate) fn finish(mut modes: Vec<Mode>, rigid_tol: f64, n_modes: Option<usize>) -> Vec<Mode> {
+    let mut rigid: Vec<Mode> = Vec::new();
+    let mut osc: Vec<Mode> = Vec::new();
     for mut m in modes.drain(..) {
         if m.natural_frequency_rad_s < rigid_tol {
             m.rigid_body = true;
@@ -347,8 +350,10 @@ pub(crate) fn finish(
             m.damped_frequency_rad_s = 0.0;
             m.damping_ratio = 0.0;
             m.log_dec = 0.0;
-            m.inertial_frequency_rad_s = m.inertial_frequency_rad_s.map(|_| 0.0);
-            m.rotating_frequency_rad_s = m.rotating_frequency_rad_s.map(|_| 0.0);
+            if let Some(b) = &mut m.blades {
+                b.inertial_frequency_rad_s = b.inertial_frequency_rad_s.map(|_| 0.0);
+                b.rotating_frequency_rad_s = b.rotating_frequency_rad_s.map(|_| 0.0);
+            }
             rigid.push(m);
         } else if m.damped_frequency_rad_s > 1e-9 * rigid_tol / 1e-6 {
             osc.push(m);

@@ -6,8 +6,8 @@ use rustfft::num_complex::Complex;
 
 use super::{eigen_balanced, log_c, monodromy_for, FloquetOptions};
 use crate::analysis::bladed_modal::classify::{classify, finish, Weights};
-use crate::analysis::bladed_modal::types::{BladedMethod, BladedModalResult};
 use crate::analysis::modal::diagonal_frequency_scale;
+use crate::analysis::modal::{BladedMethod, BladedSolution, ModalResult};
 use crate::assembly::bladed::BladedSystem;
 use crate::error::Result;
 use crate::linalg::eig::block_quadratic_eigen;
@@ -18,7 +18,7 @@ pub(crate) fn floquet_modal(
     speed: f64,
     n_modes: Option<usize>,
     opts: &FloquetOptions,
-) -> Result<BladedModalResult> {
+) -> Result<ModalResult> {
     let n = sys.n();
     let w = Weights::new(sys, speed);
     let pm0 = sys.periodic_matrices(0.0, speed, 0.0);
@@ -35,10 +35,12 @@ pub(crate) fn floquet_modal(
                 modes.push(mode);
             }
         }
-        return Ok(BladedModalResult {
+        return Ok(ModalResult {
             speed_rad_s: speed,
-            method: BladedMethod::Eigen,
-            notes: vec![],
+            bladed: Some(BladedSolution {
+                method: BladedMethod::Eigen,
+                notes: vec![],
+            }),
             modes: finish(modes, rigid_tol, n_modes),
         });
     }
@@ -153,7 +155,9 @@ pub(crate) fn floquet_modal(
         let real = u.im.abs() <= 1e-13 * u.norm();
         if let Some((mut mode, _)) = classify(sys, &w, lam, wabs, &comps, real) {
             let wm = mode.natural_frequency_rad_s.max(wb);
-            mode.error_estimate_rad_s = Some(mono.relative_error(wm) * wm);
+            if let Some(b) = &mut mode.blades {
+                b.error_estimate_rad_s = Some(mono.relative_error(wm) * wm);
+            }
             modes.push(mode);
         }
     }
@@ -178,10 +182,12 @@ pub(crate) fn floquet_modal(
             "Floquet: basis of the lowest {m} of {n} modes of the time-averaged system"
         ));
     }
-    Ok(BladedModalResult {
+    Ok(ModalResult {
         speed_rad_s: speed,
-        method: BladedMethod::Floquet,
-        notes,
+        bladed: Some(BladedSolution {
+            method: BladedMethod::Floquet,
+            notes,
+        }),
         modes: finish(modes, rigid_tol, n_modes),
     })
 }
