@@ -4,13 +4,11 @@ use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::bladed_campbell::{bladed_campbell_with, BladedCampbellOptions};
-use rotordyn::analysis::bladed_modal::{bladed_modal, BladedModalOptions};
 use rotordyn::analysis::{self, CampbellOptions, ModalOptions, UcsOptions};
 use rotordyn::assembly::bladed::BladedSystem;
-use rotordyn::assembly::{Rotor, RotorSystem};
+use rotordyn::assembly::Rotor;
 use rotordyn::model::examples;
-use rotordyn::output::bladed_plots::{bladed_mode_svg, RotorView};
-use rotordyn::output::{bladed_out, csv_out, plots, table};
+use rotordyn::output::{bladed_out, csv_out, modal_out, plots, table};
 use rotordyn::units;
 
 use crate::io::{load, out_dir, print_json, progress, write};
@@ -19,12 +17,16 @@ use crate::OutputArgs;
 /// Built-in example: modal table at 4000 rpm and a Campbell diagram to 6000 rpm.
 pub fn demo(out: &Path) -> Result<()> {
     let model = examples::friswell_5_9_1(6);
-    let sys = RotorSystem::assemble(&model)?;
+    let rotor = Rotor::assemble(&model)?;
+    let sys = rotor.fe_for("demo")?;
     outln!("{} — {} DOFs\n", model.name, sys.n());
     let r = analysis::modal(
-        &sys,
-        units::rpm_to_rad_s(4000.0),
-        &ModalOptions { n_modes: Some(8) },
+        &rotor,
+        &ModalOptions {
+            n_modes: Some(8),
+            ..Default::default()
+        }
+        .at(units::rpm_to_rad_s(4000.0)),
     )?;
     outln!("{}", table::modal_table(&r));
     let speeds = units::linspace(0.0, units::rpm_to_rad_s(6000.0), 61);
@@ -35,7 +37,7 @@ pub fn demo(out: &Path) -> Result<()> {
     let c = analysis::campbell(&sys, &speeds, &opts)?;
     outln!("{}", table::campbell_table(&c));
     out_dir(out)?;
-    write_modal_files(out, &r, &sys)?;
+    modal_out::write_modal_files(out, &r, &rotor)?;
     write_campbell_files(out, &c, &opts.orders)?;
     outln!(
         "Campbell diagram, mode shapes and CSV files written to {}",
@@ -72,22 +74,6 @@ pub fn check(path: &Path, json: bool) -> Result<()> {
     Ok(())
 }
 
-fn write_modal_files(dir: &Path, r: &analysis::ModalResult, sys: &RotorSystem) -> Result<()> {
-    csv_out::write_modal(dir, r, &sys.dofs)?;
-    for (i, m) in r.flexible().enumerate().take(12) {
-        let title = format!(
-            "Mode {i}: {:.2} rad/s, {} {}, at {:.0} rpm",
-            m.natural_frequency_rad_s,
-            table::whirl_name(m.whirl),
-            table::kind_name(m.kind),
-            units::rad_s_to_rpm(r.speed_rad_s)
-        );
-        let svg = plots::mode_shape_svg(&title, &sys.dofs.node_z, &m.shape, &sys.dofs);
-        write(dir, &format!("mode_shape_{i}.svg"), &svg)?;
-    }
-    Ok(())
-}
-
 fn write_campbell_files(dir: &Path, c: &analysis::CampbellResult, orders: &[f64]) -> Result<()> {
     csv_out::write_campbell(dir, c)?;
     write(
@@ -100,27 +86,24 @@ fn write_campbell_files(dir: &Path, c: &analysis::CampbellResult, orders: &[f64]
 /// Modal analysis at one speed.
 pub fn modal(path: &Path, speed: &str, modes: usize, out: &OutputArgs) -> Result<()> {
     let rotor = load(path)?;
-    if rotor.is_bladed() {
-        return bladed_modal_cmd(&rotor, speed, modes, out);
-    }
-    let sys = rotor.fe_for("modal")?;
     let w = units::parse_speed(speed).context("--speed")?;
-    crate::io::warn_tables(sys, w, w);
-    let r = analysis::modal(
-        &sys,
-        w,
-        &ModalOptions {
-            n_modes: Some(modes),
-        },
-    )?;
+    if let Some(sys) = rotor.fe() {
+        crate::io::warn_tables(sys, w, w);
+    }
+    let opts = ModalOptions {
+        speed_rad_s: w,
+        n_modes: Some(modes),
+        ..Default::default()
+    };
+    let r = analysis::modal(&rotor, &opts)?;
     if out.json {
         print_json(&r)?;
     } else {
-        out!("{}", table::modal_table(&r));
+        out!("{}", modal_out::modal_table(&r));
     }
     if let Some(dir) = &out.out {
         out_dir(dir)?;
-        write_modal_files(dir, &r, &sys)?;
+        modal_out::write_modal_files(dir, &r, &rotor)?;
     }
     Ok(())
 }
@@ -217,45 +200,6 @@ fn bladed_at(rotor: &Rotor, speed: f64) -> rotordyn::error::Result<BladedSystem>
     rotor
         .bladed_at(speed)?
         .ok_or_else(|| rotordyn::error::Error::Argument("the rotor has no blades".into()))
-}
-
-/// `rotordyn modal` on a bladed model.
-fn bladed_modal_cmd(rotor: &Rotor, speed: &str, modes: usize, out: &OutputArgs) -> Result<()> {
-    let w = units::parse_speed(speed)?;
-    let sys = bladed_at(rotor, w)?;
-    let r = bladed_modal(
-        &sys,
-        w,
-        &BladedModalOptions {
-            n_modes: Some(modes),
-            ..Default::default()
-        },
-    )?;
-    if out.json {
-        print_json(&r)?;
-    } else {
-        out!("{}", bladed_out::modal_table(&r));
-    }
-    if let Some(dir) = &out.out {
-        out_dir(dir)?;
-        write(dir, "modes.csv", &bladed_out::modal_csv(&r))?;
-        let view = match rotor.fe() {
-            Some(fe) => RotorView::Fe(&fe.dofs),
-            None => RotorView::Named,
-        };
-        for (i, m) in r
-            .modes
-            .iter()
-            .enumerate()
-            .filter(|(_, m)| !m.rigid_body)
-            .take(12)
-        {
-            let title = bladed_out::mode_title(i, m, r.speed_rad_s);
-            let svg = bladed_mode_svg(&title, &sys, m, view);
-            write(dir, &format!("mode_shape_{i}.svg"), &svg)?;
-        }
-    }
-    Ok(())
 }
 
 /// `rotordyn campbell` on a bladed model.

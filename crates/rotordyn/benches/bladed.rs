@@ -7,8 +7,8 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use rotordyn::analysis::bladed_campbell::{
     bladed_campbell, bladed_campbell_with, BladedCampbellOptions,
 };
-use rotordyn::analysis::bladed_modal::{bladed_modal, BladedModalOptions, MethodChoice};
 use rotordyn::analysis::floquet::{monodromy, FloquetOptions};
+use rotordyn::analysis::modal::{modal, MethodChoice, ModalOptions};
 use rotordyn::assembly::bladed::BladedSystem;
 use rotordyn::assembly::RotorSystem;
 use rotordyn::elements::blade::{BladeGeometry, Direction};
@@ -60,24 +60,25 @@ fn bench(c: &mut Criterion) {
         b.iter(|| bladed_campbell_with(&build, &speeds, &opts, &|| {}).unwrap())
     });
     // Floquet (forced; Coleman applies to both) at one speed, 10 modes.
-    let floquet = |reduce: bool| BladedModalOptions {
+    let floquet = |reduce: bool| ModalOptions {
         n_modes: Some(10),
         method: MethodChoice::Floquet,
         floquet: FloquetOptions {
             reduce,
             ..Default::default()
         },
+        ..Default::default()
     };
     let w = rotordyn::units::rpm_to_rad_s(6000.0);
     g.bench_function("brsb floquet 6000 rpm full basis", |b| {
-        b.iter(|| bladed_modal(&sys, w, &floquet(false)).unwrap())
+        b.iter(|| modal(&sys, &floquet(false).at(w)).unwrap())
     });
     g.bench_function("brsb floquet 6000 rpm reduced basis", |b| {
-        b.iter(|| bladed_modal(&sys, w, &floquet(true)).unwrap())
+        b.iter(|| modal(&sys, &floquet(true).at(w)).unwrap())
     });
     let big = build(w).unwrap();
     g.bench_function("friswell + 24 blades floquet 6000 rpm reduced basis", |b| {
-        b.iter(|| bladed_modal(&big, w, &floquet(true)).unwrap())
+        b.iter(|| modal(&big, &floquet(true).at(w)).unwrap())
     });
     // The full basis (all coordinates) needs too many steps to time whole: 16 steps give
     // its cost per step.

@@ -22,7 +22,17 @@ fn bench(c: &mut Criterion) {
         let mut g = c.benchmark_group(name);
         g.sample_size(10);
         g.bench_function("modal 4000 rpm, 12 modes", |b| {
-            b.iter(|| modal(&sys, 418.879, &ModalOptions { n_modes: Some(12) }).unwrap())
+            b.iter(|| {
+                modal(
+                    &sys,
+                    &ModalOptions {
+                        n_modes: Some(12),
+                        ..Default::default()
+                    }
+                    .at(418.879),
+                )
+                .unwrap()
+            })
         });
         let speeds = rotordyn::units::linspace(0.0, top, 50);
         let opts = CampbellOptions {

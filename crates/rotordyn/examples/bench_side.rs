@@ -37,8 +37,11 @@ fn main() {
         let t_modal = best(repeat, || {
             modal(
                 &sys,
-                418.879_020_478_639_06,
-                &ModalOptions { n_modes: Some(12) },
+                &ModalOptions {
+                    n_modes: Some(12),
+                    ..Default::default()
+                }
+                .at(418.879_020_478_639_06),
             )
             .expect("modal");
         });

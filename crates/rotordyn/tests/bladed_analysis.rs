@@ -2,10 +2,8 @@
 //! coupling rule of REFERENCES §6 on n = 4, 5, 6 blades, and convergence in blade elements.
 
 use faer::Mat;
-use rotordyn::analysis::bladed_modal::{
-    bladed_modal, BladedMethod, BladedModalOptions, Coupling, MethodChoice,
-};
 use rotordyn::analysis::floquet::FloquetOptions;
+use rotordyn::analysis::modal::{modal, BladedMethod, Coupling, MethodChoice, ModalOptions};
 use rotordyn::analysis::{ModalResult, ModeKind};
 use rotordyn::assembly::bladed::{BladeStage, BladedSystem, ClampedBlade};
 use rotordyn::elements::blade::{blade_matrices, BladeGeometry, Direction};
@@ -98,16 +96,17 @@ fn system(r: Rotor, n: usize, elements: usize) -> BladedSystem {
     }
 }
 
-fn opts(method: MethodChoice, n_modes: usize) -> BladedModalOptions {
-    BladedModalOptions {
+fn opts(method: MethodChoice, n_modes: usize) -> ModalOptions {
+    ModalOptions {
         n_modes: Some(n_modes),
         method,
         floquet: FloquetOptions::default(),
+        ..Default::default()
     }
 }
 
 fn coleman(sys: &BladedSystem, speed: f64, n: usize) -> ModalResult {
-    let r = bladed_modal(sys, speed, &opts(MethodChoice::Coleman, n)).unwrap();
+    let r = modal(sys, &opts(MethodChoice::Coleman, n).at(speed)).unwrap();
     assert_eq!(r.method(), Some(BladedMethod::Coleman));
     r
 }
@@ -168,10 +167,10 @@ fn coleman_matrices_are_constant_for_three_or_more_blades_even_on_anisotropic_su
 /// harmonic rule, damping), with the tolerance set by the measured integration error.
 fn compare_coleman_floquet(sys: &BladedSystem, speed: f64, n_modes: usize) -> (f64, f64) {
     let c = coleman(sys, speed, n_modes);
-    let f1 = bladed_modal(sys, speed, &opts(MethodChoice::Floquet, n_modes)).unwrap();
+    let f1 = modal(sys, &opts(MethodChoice::Floquet, n_modes).at(speed)).unwrap();
     let mut o2 = opts(MethodChoice::Floquet, n_modes);
     o2.floquet.resolution = 0.25;
-    let f2 = bladed_modal(sys, speed, &o2).unwrap();
+    let f2 = modal(sys, &o2.at(speed)).unwrap();
     assert_eq!(f1.method(), Some(BladedMethod::Floquet));
     assert_eq!(c.modes.len(), f1.modes.len());
     assert_eq!(c.modes.len(), f2.modes.len());
@@ -313,9 +312,9 @@ fn coupling_rule_on_four_five_and_six_blades() {
 #[test]
 fn two_blades_need_floquet() {
     let sys = system(ROTOR, 2, 2);
-    let r = bladed_modal(&sys, 300.0, &opts(MethodChoice::Auto, 8)).unwrap();
+    let r = modal(&sys, &opts(MethodChoice::Auto, 8).at(300.0)).unwrap();
     assert_eq!(r.method(), Some(BladedMethod::Floquet));
-    assert!(bladed_modal(&sys, 300.0, &opts(MethodChoice::Coleman, 8)).is_err());
+    assert!(modal(&sys, &opts(MethodChoice::Coleman, 8).at(300.0)).is_err());
     // The Floquet path reports the rotor-dominated lateral modes too, each with an
     // integration error estimate far below the frequency.
     let lateral: Vec<_> = r
@@ -342,7 +341,7 @@ fn zero_speed_coleman_equals_the_plain_eigenproblem() {
         2,
     );
     let a = coleman(&sys, 0.0, 30);
-    let b = bladed_modal(&sys, 0.0, &opts(MethodChoice::Floquet, 30)).unwrap();
+    let b = modal(&sys, &opts(MethodChoice::Floquet, 30).at(0.0)).unwrap();
     assert_eq!(b.method(), Some(BladedMethod::Eigen));
     assert_eq!(a.modes.len(), b.modes.len());
     for (x, y) in a.modes.iter().zip(&b.modes) {
@@ -448,10 +447,10 @@ fn floquet_keeps_eccentricity_and_coleman_notes_it() {
         me2: 2.0 * 1e-6,
         phase: 0.3,
     });
-    let c = bladed_modal(&sys, 300.0, &opts(MethodChoice::Auto, 8)).unwrap();
+    let c = modal(&sys, &opts(MethodChoice::Auto, 8).at(300.0)).unwrap();
     assert_eq!(c.method(), Some(BladedMethod::Coleman));
     assert!(c.notes().iter().any(|n| n.contains("eccentric")));
-    let f = bladed_modal(&sys, 300.0, &opts(MethodChoice::Floquet, 8)).unwrap();
+    let f = modal(&sys, &opts(MethodChoice::Floquet, 8).at(300.0)).unwrap();
     assert_eq!(f.method(), Some(BladedMethod::Floquet));
     // A 1 mm eccentricity of the 2 kg disk barely moves the modes (the periodic coupling is
     // of order m e / √(m J)), but it does move them: the Floquet path sees it.
@@ -467,10 +466,10 @@ fn floquet_keeps_eccentricity_and_coleman_notes_it() {
 #[test]
 fn bad_input_is_an_error() {
     let sys = system(ROTOR, 4, 2);
-    assert!(bladed_modal(&sys, f64::NAN, &opts(MethodChoice::Auto, 4)).is_err());
+    assert!(modal(&sys, &opts(MethodChoice::Auto, 4).at(f64::NAN)).is_err());
     let mut o = opts(MethodChoice::Floquet, 4);
     o.floquet.resolution = 0.0;
-    assert!(bladed_modal(&sys, 100.0, &o).is_err());
+    assert!(modal(&sys, &o.at(100.0)).is_err());
     use rotordyn::analysis::bladed_campbell::{bladed_campbell, BladedCampbellOptions};
     assert!(bladed_campbell(&sys, &[], &BladedCampbellOptions::default()).is_err());
     assert!(bladed_campbell(&sys, &[2.0, 1.0], &BladedCampbellOptions::default()).is_err());
@@ -531,14 +530,15 @@ fn debug_print() {
     let sys = system(ROTOR, 4, 3);
     for method in [MethodChoice::Coleman, MethodChoice::Floquet] {
         let t = std::time::Instant::now();
-        let r = bladed_modal(
+        let r = modal(
             &sys,
-            200.0,
-            &BladedModalOptions {
+            &ModalOptions {
                 n_modes: Some(14),
                 method,
                 floquet: FloquetOptions::default(),
-            },
+                ..Default::default()
+            }
+            .at(200.0),
         )
         .unwrap();
         println!("{:?} {:?} {:?}", r.method(), r.notes(), t.elapsed());
@@ -573,7 +573,7 @@ fn reduced_floquet_agrees_with_full_floquet_and_coleman() {
         let t = std::time::Instant::now();
         let mut o = opts(MethodChoice::Floquet, n);
         o.floquet.reduce = reduce;
-        let r = bladed_modal(&sys, speed, &o).unwrap();
+        let r = modal(&sys, &o.at(speed)).unwrap();
         (r, t.elapsed().as_secs_f64())
     };
     let c = coleman(&sys, speed, 10);
@@ -605,5 +605,5 @@ fn reduced_floquet_agrees_with_full_floquet_and_coleman() {
     }
     let mut o = opts(MethodChoice::Floquet, 10);
     o.floquet.basis_cutoff = 0.5;
-    assert!(bladed_modal(&sys, speed, &o).is_err());
+    assert!(modal(&sys, &o.at(speed)).is_err());
 }

@@ -5,8 +5,8 @@
 use rotordyn::analysis::bladed_campbell::{
     bladed_campbell, bladed_campbell_with, BladedCampbellOptions, BladedCampbellResult,
 };
-use rotordyn::analysis::bladed_modal::{bladed_modal, BladedModalOptions, Frame};
 use rotordyn::analysis::campbell::{campbell, CampbellOptions};
+use rotordyn::analysis::modal::{modal, Frame, ModalOptions};
 use rotordyn::analysis::ModeKind;
 use rotordyn::assembly::bladed::BladedSystem;
 use rotordyn::assembly::RotorSystem;
@@ -134,7 +134,7 @@ fn critical_speeds_are_modal_solutions_on_the_order_lines() {
     // Both frames occur: rotor modes on 1× and 4× (inertial), blade modes on 4× (rotating).
     assert!(c.critical_speeds.iter().any(|x| x.frame == Frame::Inertial));
     assert!(c.critical_speeds.iter().any(|x| x.frame == Frame::Rotating));
-    let mo = BladedModalOptions {
+    let mo = ModalOptions {
         n_modes: Some(20),
         ..Default::default()
     };
@@ -144,7 +144,7 @@ fn critical_speeds_are_modal_solutions_on_the_order_lines() {
         // An independent modal solve at the reported speed has a mode whose frequency in the
         // crossing's frame is k·Ω to the refinement tolerance (relative 1e-9) plus the
         // round-off of two eigensolutions (1e-12).
-        let r = bladed_modal(&sys, cs.speed_rad_s, &mo).unwrap();
+        let r = modal(&sys, &mo.at(cs.speed_rad_s)).unwrap();
         let best = r
             .flexible()
             .filter_map(|m| m.frequency_in(cs.frame))

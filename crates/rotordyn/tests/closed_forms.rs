@@ -19,7 +19,7 @@ fn jeffcott_frequency_and_damping() {
     let c = 2.0 * zeta * (k * m as f64).sqrt();
     let sys = RotorSystem::assemble(&jeffcott(k, c)).unwrap();
     for speed in [0.0, 300.0] {
-        let r = modal(&sys, speed, &ModalOptions::default()).unwrap();
+        let r = modal(&sys, &ModalOptions::default().at(speed)).unwrap();
         let lowest: Vec<_> = r.flexible().take(2).collect();
         for mode in lowest {
             // The stub adds 3e-8 kg: 1e-8 relative covers it with round-off to spare.
@@ -72,7 +72,7 @@ fn pinned_frequencies(l: f64, d: f64, elements: usize, shear: bool) -> Vec<f64> 
         e.rotary_inertia = shear;
     }
     let sys = RotorSystem::assemble(&model).unwrap();
-    let r = modal(&sys, 0.0, &ModalOptions::default()).unwrap();
+    let r = modal(&sys, &ModalOptions::default().at(0.0)).unwrap();
     // Each frequency appears twice (x and y planes); keep one of each pair.
     r.flexible()
         .map(|m| m.natural_frequency_rad_s)
@@ -139,7 +139,7 @@ fn rotor_mesh_convergence() {
     // the h² rate (factor 4) at every refinement and 48 elements are within 1e-5.
     let freqs = |n: usize| -> Vec<f64> {
         let sys = RotorSystem::assemble(&examples::friswell_5_9_1(n)).unwrap();
-        modal(&sys, 400.0, &ModalOptions::default())
+        modal(&sys, &ModalOptions::default().at(400.0))
             .unwrap()
             .flexible()
             .filter(|m| m.kind == ModeKind::Lateral)
@@ -243,7 +243,7 @@ fn rotor_on_a_pedestal_is_a_two_mass_chain() {
     model.bearings.push(ground);
     model.validate("pedestal").unwrap();
     let sys = RotorSystem::assemble(&model).unwrap();
-    let r = modal(&sys, 0.0, &ModalOptions::default()).unwrap();
+    let r = modal(&sys, &ModalOptions::default().at(0.0)).unwrap();
     let f: Vec<f64> = r.flexible().map(|m| m.natural_frequency_rad_s).collect();
     let (a, b, c) = (m1 * m2, -(m1 * (k1 + k2) + m2 * k1), k1 * k2);
     let disc = (b * b - 4.0 * a * c).sqrt();

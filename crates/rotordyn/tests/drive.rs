@@ -91,7 +91,7 @@ fn torsional_frequency_of_a_disk_on_a_shaft_and_a_drive_in_series() {
     let sys = RotorSystem::assemble(&m).unwrap();
     let ks = G * jp() / LENGTH;
     let k_eq = 1.0 / (1.0 / ks + 1.0 / kd);
-    let res = modal(&sys, 0.0, &ModalOptions::default()).unwrap();
+    let res = modal(&sys, &ModalOptions::default().at(0.0)).unwrap();
     let w = res
         .modes
         .iter()
@@ -142,7 +142,7 @@ fn torsional_frequency_of_a_disk_on_a_shaft_and_a_drive_in_series() {
     assert!(((w - exact) / exact).abs() < 1e-9);
     // Without the drive the rotor is free in torsion: a rigid mode at zero frequency.
     let free = RotorSystem::assemble(&model(&rotor(false, ""))).unwrap();
-    let res = modal(&free, 0.0, &ModalOptions::default()).unwrap();
+    let res = modal(&free, &ModalOptions::default().at(0.0)).unwrap();
     assert!(res.modes.iter().any(|m| m.rigid_body));
 }
 

@@ -37,10 +37,11 @@ fn lowest(model: &Model, speed: f64, count: usize) -> Vec<f64> {
     let sys = RotorSystem::assemble(model).unwrap();
     let r = modal(
         &sys,
-        speed,
         &ModalOptions {
             n_modes: Some(count),
-        },
+            ..Default::default()
+        }
+        .at(speed),
     )
     .unwrap();
     r.flexible().map(|m| m.natural_frequency_rad_s).collect()
@@ -106,7 +107,15 @@ fn higher_harmonics_do_not_see_the_shaft() {
     ];
     let disk_modes = |m: &Model| {
         let sys = RotorSystem::assemble(m).unwrap();
-        let r = modal(&sys, speed, &ModalOptions { n_modes: Some(60) }).unwrap();
+        let r = modal(
+            &sys,
+            &ModalOptions {
+                n_modes: Some(60),
+                ..Default::default()
+            }
+            .at(speed),
+        )
+        .unwrap();
         let mut v: Vec<(f64, Option<usize>, Whirl)> = r
             .flexible()
             .filter(|m| m.kind == ModeKind::Disk)
@@ -245,12 +254,19 @@ fn campbell_lists_the_disk_critical_speed() {
     let short = campbell(&sys, &speeds[..5], &opts).unwrap();
     assert!(short.disk_critical_speeds.is_empty());
     let lowest_disk = |w: f64| {
-        modal(&sys, w, &ModalOptions { n_modes: Some(20) })
-            .unwrap()
-            .flexible()
-            .filter(|m| m.kind == ModeKind::Disk)
-            .map(|m| m.natural_frequency_rad_s)
-            .fold(f64::INFINITY, f64::min)
+        modal(
+            &sys,
+            &ModalOptions {
+                n_modes: Some(20),
+                ..Default::default()
+            }
+            .at(w),
+        )
+        .unwrap()
+        .flexible()
+        .filter(|m| m.kind == ModeKind::Disk)
+        .map(|m| m.natural_frequency_rad_s)
+        .fold(f64::INFINITY, f64::min)
     };
     let (at_rest, near) = (lowest_disk(0.0), lowest_disk(0.99 * wc));
     println!("Ω_c = {wc:.1} rad/s; lowest disk mode {at_rest:.1} at rest, {near:.1} at 0.99 Ω_c");

@@ -7,7 +7,7 @@ use rotordyn::units::rpm_to_rad_s;
 
 fn lateral(model: &Model, speed: f64, n: usize) -> Vec<(f64, Whirl)> {
     let sys = RotorSystem::assemble(model).unwrap();
-    let r = modal(&sys, speed, &ModalOptions::default()).unwrap();
+    let r = modal(&sys, &ModalOptions::default().at(speed)).unwrap();
     r.flexible()
         .filter(|m| m.kind == rotordyn::analysis::ModeKind::Lateral)
         .take(n)
@@ -71,7 +71,7 @@ fn campbell_tracks_and_first_critical_speed() {
     };
     let c = campbell(&sys, &speeds, &opts).unwrap();
     // Every track ends on a distinct mode of a direct modal solve at the last speed.
-    let direct = modal(&sys, rpm_to_rad_s(4000.0), &ModalOptions::default()).unwrap();
+    let direct = modal(&sys, &ModalOptions::default().at(rpm_to_rad_s(4000.0))).unwrap();
     let mut ends: Vec<f64> = c
         .modes
         .iter()

@@ -498,7 +498,7 @@ k3 = 0.1
         // One node moving in x and y.
         assert_eq!(sys.n(), 2);
         assert!(sys.dofs.get(0, Dof::X).is_some() && sys.dofs.get(0, Dof::Rx).is_none());
-        let modes = rotordyn::analysis::modal(&sys, 0.0, &Default::default()).unwrap();
+        let modes = rotordyn::analysis::modal(&sys, &Default::default()).unwrap();
         for m in &modes.modes {
             assert!((m.natural_frequency_rad_s - 1.0).abs() < 1e-12);
         }

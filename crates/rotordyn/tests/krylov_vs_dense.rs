@@ -47,6 +47,7 @@ fn krylov_finds_every_mode_the_dense_solver_finds() {
     let speeds = [0.0, 150.0, 600.0, 1200.0];
     let opts = ModalOptions {
         n_modes: Some(N_MODES),
+        ..Default::default()
     };
     let mut compared = 0;
     for (name, model) in all_models() {

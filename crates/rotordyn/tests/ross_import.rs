@@ -48,12 +48,19 @@ fn compare_with(name: &str, n: usize, rel_tol: f64, n_modes: Option<usize>) {
         let speed = r["speed_rad_s"].as_f64().unwrap();
         let m = with_ross_coefficients(&model, r);
         let sys = RotorSystem::assemble(&m).unwrap();
-        let ours: Vec<f64> = modal(&sys, speed, &ModalOptions { n_modes })
-            .unwrap()
-            .flexible()
-            .filter(|m| m.kind == ModeKind::Lateral)
-            .map(|m| m.natural_frequency_rad_s)
-            .collect();
+        let ours: Vec<f64> = modal(
+            &sys,
+            &ModalOptions {
+                n_modes,
+                ..Default::default()
+            }
+            .at(speed),
+        )
+        .unwrap()
+        .flexible()
+        .filter(|m| m.kind == ModeKind::Lateral)
+        .map(|m| m.natural_frequency_rad_s)
+        .collect();
         let mut theirs = floats(&r["lateral"]["wn"]);
         theirs.sort_by(f64::total_cmp);
         for i in 0..n {

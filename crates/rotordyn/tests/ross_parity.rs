@@ -13,7 +13,7 @@ use common::{floats, ross_data, ross_json};
 
 fn lateral_frequencies(model: &Model, speed: f64) -> Vec<f64> {
     let sys = RotorSystem::assemble(model).unwrap();
-    modal(&sys, speed, &ModalOptions::default())
+    modal(&sys, &ModalOptions::default().at(speed))
         .unwrap()
         .flexible()
         .filter(|m| m.kind == ModeKind::Lateral)
@@ -61,7 +61,7 @@ fn thrust_stiffness_gives_the_rigid_rotor_axial_mode() {
     let k = 1e5;
     let model = Model::from_toml_str(&thrust_rotor(k), "thrust.toml").unwrap();
     let sys = RotorSystem::assemble(&model).unwrap();
-    let r = modal(&sys, 0.0, &ModalOptions::default()).unwrap();
+    let r = modal(&sys, &ModalOptions::default().at(0.0)).unwrap();
     let axial: Vec<_> = r
         .modes
         .iter()

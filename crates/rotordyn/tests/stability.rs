@@ -176,7 +176,7 @@ fn damped_two_disk_rotor_root_and_tracking() {
     // separate modal solve must be the MAC-tracked one (same log dec to round-off).
     let first_forward = |q: f64| {
         let sys = RotorSystem::assemble(&with_cross_coupling(&model, &[3], q)).unwrap();
-        let res = modal(&sys, speed, &ModalOptions::default()).unwrap();
+        let res = modal(&sys, &ModalOptions::default().at(speed)).unwrap();
         let m = res
             .flexible()
             .filter(|m| m.whirl == Whirl::Forward && m.kind == ModeKind::Lateral)

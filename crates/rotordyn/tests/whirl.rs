@@ -1,7 +1,6 @@
 //! Whirl labels: an exactly repeated pair at speed is one forward and one backward mode, a
 //! repeated pair at standstill and a torsional mode carry no whirl.
 
-use rotordyn::analysis::bladed_modal::{bladed_modal, BladedModalOptions};
 use rotordyn::analysis::modal::{modal, ModalOptions, ModeKind, Whirl};
 use rotordyn::analysis::whirl::is_repeated;
 use rotordyn::assembly::{Rotor, RotorSystem};
@@ -27,7 +26,7 @@ fn a_repeated_pair_of_the_lumped_rotor_at_speed_is_one_forward_and_one_backward_
     let rotor = Rotor::assemble(&examples::brsb()).unwrap();
     let w = rpm_to_rad_s(3000.0);
     let sys = rotor.bladed_at(w).unwrap().unwrap();
-    let r = bladed_modal(&sys, w, &BladedModalOptions::default()).unwrap();
+    let r = modal(&sys, &ModalOptions::default().at(w)).unwrap();
     let pairs = repeated(&r.modes, |m| {
         (c64::new(m.eigenvalue_re, m.eigenvalue_im), m.rigid_body)
     });
@@ -56,7 +55,15 @@ fn at_standstill_a_repeated_pair_has_no_whirl_and_torsion_never_has() {
     // Friswell 5.9.1 on isotropic bearings: at 0 rpm every bending frequency is a repeated
     // pair (x and y planes alike).
     let sys = RotorSystem::assemble(&examples::friswell_5_9_1(6)).unwrap();
-    let r = modal(&sys, 0.0, &ModalOptions { n_modes: Some(12) }).unwrap();
+    let r = modal(
+        &sys,
+        &ModalOptions {
+            n_modes: Some(12),
+            ..Default::default()
+        }
+        .at(0.0),
+    )
+    .unwrap();
     let pairs = repeated(&r.modes, |m| {
         (c64::new(m.eigenvalue_re, m.eigenvalue_im), m.rigid_body)
     });
@@ -76,8 +83,11 @@ fn at_standstill_a_repeated_pair_has_no_whirl_and_torsion_never_has() {
     // At speed the gyroscopic split separates the pairs: forward and backward as before.
     let r = modal(
         &sys,
-        rpm_to_rad_s(4000.0),
-        &ModalOptions { n_modes: Some(4) },
+        &ModalOptions {
+            n_modes: Some(4),
+            ..Default::default()
+        }
+        .at(rpm_to_rad_s(4000.0)),
     )
     .unwrap();
     let w: Vec<Whirl> = r.flexible().map(|m| m.whirl).collect();

@@ -1,4 +1,4 @@
-//! Campbell diagram of a rotor with blade stages: [`bladed_modal`] at each speed (in parallel),
+//! Campbell diagram of a rotor with blade stages: [`super::modal::modal`] at each speed (in parallel),
 //! modes tracked by the MAC of their full eigenvectors (speed steps subdivided where the MAC
 //! is ambiguous, as at veerings), each track reported in one frame, with kinds, nodal
 //! diameters and critical speeds (crossings with engine-order lines, refined).
@@ -17,9 +17,10 @@ use serde::Serialize;
 
 pub use critical::BladedCriticalSpeed;
 
-use super::bladed_modal::{bladed_modal, BladedModalOptions};
 use super::campbell::majority;
-use super::modal::{BladedMethod, Coupling, Frame, ModalResult, Mode, ModeKind, Whirl};
+use super::modal::{
+    modal, BladedMethod, Coupling, Frame, ModalOptions, ModalResult, Mode, ModeKind, Whirl,
+};
 use crate::assembly::bladed::BladedSystem;
 use crate::error::{Error, Result};
 
@@ -29,7 +30,7 @@ pub struct BladedCampbellOptions {
     /// Number of mode tracks.
     pub n_modes: usize,
     /// Modal options at each speed (`n_modes` there is set from the track count).
-    pub modal: BladedModalOptions,
+    pub modal: ModalOptions,
     /// Excitation (engine) orders whose crossings are critical speeds.
     pub orders: Vec<f64>,
     /// Refine each crossing by a root solve on the modal solution (else linear
@@ -46,7 +47,7 @@ impl Default for BladedCampbellOptions {
     fn default() -> Self {
         BladedCampbellOptions {
             n_modes: 8,
-            modal: BladedModalOptions::default(),
+            modal: ModalOptions::default(),
             orders: vec![1.0],
             refine: true,
             mac_threshold: 0.8,
@@ -122,13 +123,13 @@ pub type Build<'a> = dyn Fn(f64) -> Result<BladedSystem> + Sync + 'a;
 /// The solver shared by tracking, subdivision and refinement.
 pub(crate) struct Solve<'a> {
     build: &'a Build<'a>,
-    modal: BladedModalOptions,
+    modal: ModalOptions,
 }
 
 impl Solve<'_> {
     /// The modal result at `speed`.
     fn result(&self, speed: f64) -> Result<ModalResult> {
-        (self.build)(speed).and_then(|sys| bladed_modal(&sys, speed, &self.modal))
+        (self.build)(speed).and_then(|sys| modal(&sys, &self.modal.at(speed)))
     }
 
     /// The flexible modes at `speed`.

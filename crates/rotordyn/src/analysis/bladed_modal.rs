@@ -9,23 +9,17 @@
 //! classifier ([`classify`]) serves both methods. See docs/theory/coleman-floquet.md.
 
 pub(crate) mod classify;
-pub(crate) mod types;
-
-pub use super::modal::{BladedMethod, Coupling, Frame, MethodChoice};
-pub use types::BladedModalOptions;
 
 use super::coleman;
 use super::floquet;
-use super::modal::ModalResult;
+use super::modal::blades::MethodChoice;
+use super::modal::types::{ModalOptions, ModalResult};
 use crate::assembly::bladed::BladedSystem;
 use crate::error::{Error, Result};
 
-/// Modes of the bladed system at constant rotor speed `speed` (rad/s).
-pub fn bladed_modal(
-    sys: &BladedSystem,
-    speed: f64,
-    opts: &BladedModalOptions,
-) -> Result<ModalResult> {
+/// Modes of the bladed system at constant rotor speed `opts.speed_rad_s`.
+pub(crate) fn bladed_modal(sys: &BladedSystem, opts: &ModalOptions) -> Result<ModalResult> {
+    let speed = opts.speed_rad_s;
     if !speed.is_finite() {
         return Err(Error::Argument(format!(
             "bladed modal: speed = {speed}: must be a finite number (rad/s)"
@@ -50,7 +44,7 @@ pub fn bladed_modal(
         floquet::floquet_modal(sys, speed, opts.n_modes, &opts.floquet)?
     };
     let xy = classify::xy_pairs(sys);
-    super::modal::resolve_repeated_pairs(&mut r.modes, speed, &xy);
+    super::modal::fe::resolve_repeated_pairs(&mut r.modes, speed, &xy);
     classify::reweight(sys, speed, &mut r.modes);
     Ok(r)
 }

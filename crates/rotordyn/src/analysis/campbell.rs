@@ -169,6 +169,7 @@ pub fn campbell_with_progress(
     let nt = opts.n_modes.max(1);
     let mo = ModalOptions {
         n_modes: Some(nt + 4),
+        ..Default::default()
     };
     let solver = EigenSolver::new(sys, speeds, mo.n_modes)?;
     let results: Vec<ModalResult> = speeds

@@ -10,8 +10,9 @@
 use faer::{c64, Mat};
 
 use super::bladed_modal::classify::{classify, finish, Weights};
-use super::modal::frequency_scale;
-use super::modal::{BladedMethod, BladedSolution, ModalResult};
+use super::modal::blades::{BladedMethod, BladedSolution};
+use super::modal::fe::frequency_scale;
+use super::modal::types::ModalResult;
 use crate::assembly::bladed::BladedSystem;
 use crate::error::Result;
 use crate::linalg::eig::block_quadratic_eigen;

@@ -4,7 +4,7 @@ pub mod api684;
 mod band_cache;
 pub mod blade_alone;
 pub mod bladed_campbell;
-pub mod bladed_modal;
+mod bladed_modal;
 pub mod campbell;
 pub mod coleman;
 pub mod disk_modal;
@@ -23,5 +23,5 @@ pub mod unbalance;
 pub mod whirl;
 
 pub use campbell::{campbell, CampbellOptions, CampbellResult, CriticalSpeed};
-pub use modal::{modal, ModalOptions, ModalResult, Mode, ModeKind, Whirl};
+pub use modal::{modal, ModalOptions, ModalResult, ModalSystem, Mode, ModeKind, Whirl};
 pub use ucs::{ucs, UcsMap, UcsOptions, UcsResult};

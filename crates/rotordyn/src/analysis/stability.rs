@@ -149,7 +149,7 @@ pub fn with_cross_coupling(model: &Model, nodes: &[usize], q: f64) -> Model {
 
 fn modes_at(model: &Model, nodes: &[usize], q: f64, speed: f64) -> Result<Vec<Mode>> {
     let sys = RotorSystem::assemble(&with_cross_coupling(model, nodes, q))?;
-    Ok(modal(&sys, speed, &ModalOptions::default())?
+    Ok(modal(&sys, &ModalOptions::default().at(speed))?
         .flexible()
         .cloned()
         .collect())

@@ -7,6 +7,7 @@ pub mod csv_out;
 pub mod finite;
 pub mod forced;
 pub mod hb_out;
+pub mod modal_out;
 pub mod plots;
 pub mod run_up_out;
 pub mod svg;

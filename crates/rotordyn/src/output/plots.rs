@@ -347,7 +347,7 @@ mod tests {
         assert!(csvg.contains(">forward</text>") && csvg.contains(">backward</text>"));
         assert!(csvg.contains(">critical speed</text>") && csvg.contains("<circle"));
 
-        let modes = crate::analysis::modal(&sys, 0.0, &Default::default()).unwrap();
+        let modes = crate::analysis::modal(&sys, &Default::default()).unwrap();
         let first = modes.flexible().next().unwrap();
         let msvg = mode_shape_svg("mode 1", &sys.dofs.node_z, &first.shape, &sys.dofs);
         check_xml(&msvg).unwrap();

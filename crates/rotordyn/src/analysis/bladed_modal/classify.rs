@@ -3,9 +3,9 @@
 
 use faer::c64;
 
-use crate::analysis::modal::{
-    node_whirl, normalize_shape, BladeMotion, Coupling, Frame, Mode, ModeKind, Whirl,
-};
+use crate::analysis::modal::blades::{BladeMotion, Coupling, Frame};
+use crate::analysis::modal::fe::{node_whirl, normalize_shape};
+use crate::analysis::modal::types::{Mode, ModeKind, Whirl};
 use crate::assembly::bladed::BladedSystem;
 
 /// Mass weights of the original coordinates used to compare components of a mode.

@@ -6,8 +6,9 @@ use rustfft::num_complex::Complex;
 
 use super::{eigen_balanced, log_c, monodromy_for, FloquetOptions};
 use crate::analysis::bladed_modal::classify::{classify, finish, Weights};
-use crate::analysis::modal::diagonal_frequency_scale;
-use crate::analysis::modal::{BladedMethod, BladedSolution, ModalResult};
+use crate::analysis::modal::blades::{BladedMethod, BladedSolution};
+use crate::analysis::modal::fe::diagonal_frequency_scale;
+use crate::analysis::modal::types::ModalResult;
 use crate::assembly::bladed::BladedSystem;
 use crate::error::Result;
 use crate::linalg::eig::block_quadratic_eigen;

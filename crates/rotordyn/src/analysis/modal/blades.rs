@@ -87,3 +87,34 @@ pub struct BladedSolution {
     /// Approximations made (e.g. eccentricity ignored by Coleman).
     pub notes: Vec<String>,
 }
+
+/// Settings of the Floquet integration.
+#[derive(Debug, Clone)]
+pub struct FloquetOptions {
+    /// Number of basis modes (lowest of the time-averaged system); `None`: chosen by
+    /// `reduce` and `basis_cutoff`.
+    pub basis_modes: Option<usize>,
+    /// Truncate the basis when `basis_modes` is `None` and only the lowest modes are wanted
+    /// (`false`: all coordinates).
+    pub reduce: bool,
+    /// Truncated basis: keep the averaged modes up to this factor times (the highest wanted
+    /// frequency plus (n/2 + 1) Ω), and at least 6 more than wanted.
+    pub basis_cutoff: f64,
+    /// Steps per revolution; `None`: chosen from `resolution`.
+    pub steps: Option<usize>,
+    /// Largest ω h of the fastest basis mode (ω h = 0.5 gives a relative frequency error of
+    /// about 1.6e-7 on that mode and less on slower ones).
+    pub resolution: f64,
+}
+
+impl Default for FloquetOptions {
+    fn default() -> Self {
+        FloquetOptions {
+            basis_modes: None,
+            reduce: true,
+            basis_cutoff: 3.0,
+            steps: None,
+            resolution: 0.5,
+        }
+    }
+}

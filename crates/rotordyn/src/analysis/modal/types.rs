@@ -190,6 +190,22 @@ impl ModalResult {
 /// Options of [`super::modal`].
 #[derive(Debug, Clone, Default)]
 pub struct ModalOptions {
+    /// Rotor speed, rad/s.
+    pub speed_rad_s: f64,
     /// Keep only the lowest `n` modes (after rigid-body modes); `None` keeps all.
     pub n_modes: Option<usize>,
+    /// Method for a rotor with blade stages (unused by a finite-element rotor).
+    pub method: super::blades::MethodChoice,
+    /// Floquet integration settings for a rotor with blade stages.
+    pub floquet: super::blades::FloquetOptions,
+}
+
+impl ModalOptions {
+    /// These options at rotor speed `speed` (rad/s).
+    pub fn at(&self, speed: f64) -> ModalOptions {
+        ModalOptions {
+            speed_rad_s: speed,
+            ..self.clone()
+        }
+    }
 }
