@@ -34,7 +34,7 @@ pub fn demo(out: &Path) -> Result<()> {
         n_modes: 6,
         ..Default::default()
     };
-    let c = analysis::campbell(&sys, &speeds, &opts)?;
+    let c = analysis::campbell(sys, &speeds, &opts)?;
     outln!("{}", table::campbell_table(&c));
     out_dir(out)?;
     modal_out::write_modal_files(out, &r, &rotor)?;
@@ -136,7 +136,7 @@ pub fn campbell(
         crate::io::warn_tables(sys, lo.min(*hi), lo.max(*hi));
     }
     let bar = progress(speeds.len() as u64);
-    let c = analysis::campbell::campbell_with_progress(&sys, &speeds, &opts, &|| bar.inc(1))?;
+    let c = analysis::campbell::campbell_with_progress(sys, &speeds, &opts, &|| bar.inc(1))?;
     bar.finish_and_clear();
     if out.json {
         print_json(&c)?;
@@ -175,7 +175,7 @@ pub fn ucs(path: &Path, stiffness: &str, modes: usize, map: &str, out: &OutputAr
         bail!("--stiffness '{stiffness}': expected FROM:TO:COUNT in N/m with 0 < FROM < TO ≤ 1e30 and COUNT from 2 to 10000");
     };
     let u = analysis::ucs(
-        &sys,
+        sys,
         &UcsOptions {
             stiffness: units::logspace(a, b, n),
             n_modes: modes,
