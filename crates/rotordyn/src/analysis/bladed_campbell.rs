@@ -1,12 +1,12 @@
-//! Campbell diagram of a rotor with blade stages: [`bladed_modal`] at each speed (in parallel),
+//! Campbell diagram of a rotor with blade stages: [`super::modal::modal`] at each speed (in parallel),
 //! modes tracked by the MAC of their full eigenvectors (speed steps subdivided where the MAC
 //! is ambiguous, as at veerings), each track reported in one frame, with kinds, nodal
 //! diameters and critical speeds (crossings with engine-order lines, refined).
 //!
 //! A mode's frequency depends on the frame it is measured in: rotor coordinates (inertial)
 //! and blade coordinates (rotating) see harmonics that differ by multiples of Ω. Each track
-//! takes the frame its modes are mostly measured in ([`BladedMode::frame`]) and reports its
-//! frequency in that frame at every speed ([`BladedMode::frequency_in`]), so a coupled mode
+//! takes the frame its modes are mostly measured in ([`Mode::frame`]) and reports its
+//! frequency in that frame at every speed ([`Mode::frequency_in`]), so a coupled mode
 //! whose dominant coordinates change along the sweep does not jump by Ω.
 
 mod critical;
@@ -17,11 +17,10 @@ use serde::Serialize;
 
 pub use critical::BladedCriticalSpeed;
 
-use super::bladed_modal::{
-    bladed_modal, BladedMethod, BladedModalOptions, BladedModalResult, BladedMode, Coupling, Frame,
-};
 use super::campbell::majority;
-use super::modal::{ModeKind, Whirl};
+use super::modal::{
+    modal, BladedMethod, Coupling, Frame, ModalOptions, ModalResult, Mode, ModeKind, Whirl,
+};
 use crate::assembly::bladed::BladedSystem;
 use crate::error::{Error, Result};
 
@@ -31,7 +30,7 @@ pub struct BladedCampbellOptions {
     /// Number of mode tracks.
     pub n_modes: usize,
     /// Modal options at each speed (`n_modes` there is set from the track count).
-    pub modal: BladedModalOptions,
+    pub modal: ModalOptions,
     /// Excitation (engine) orders whose crossings are critical speeds.
     pub orders: Vec<f64>,
     /// Refine each crossing by a root solve on the modal solution (else linear
@@ -48,7 +47,7 @@ impl Default for BladedCampbellOptions {
     fn default() -> Self {
         BladedCampbellOptions {
             n_modes: 8,
-            modal: BladedModalOptions::default(),
+            modal: ModalOptions::default(),
             orders: vec![1.0],
             refine: true,
             mac_threshold: 0.8,
@@ -124,17 +123,17 @@ pub type Build<'a> = dyn Fn(f64) -> Result<BladedSystem> + Sync + 'a;
 /// The solver shared by tracking, subdivision and refinement.
 pub(crate) struct Solve<'a> {
     build: &'a Build<'a>,
-    modal: BladedModalOptions,
+    modal: ModalOptions,
 }
 
 impl Solve<'_> {
     /// The modal result at `speed`.
-    fn result(&self, speed: f64) -> Result<BladedModalResult> {
-        (self.build)(speed).and_then(|sys| bladed_modal(&sys, speed, &self.modal))
+    fn result(&self, speed: f64) -> Result<ModalResult> {
+        (self.build)(speed).and_then(|sys| modal(&sys, &self.modal.at(speed)))
     }
 
     /// The flexible modes at `speed`.
-    fn flexible(&self, speed: f64) -> Result<Vec<BladedMode>> {
+    fn flexible(&self, speed: f64) -> Result<Vec<Mode>> {
         Ok(self.result(speed)?.flexible().cloned().collect())
     }
 }
@@ -170,7 +169,7 @@ pub fn bladed_campbell_with(
     let mut mo = opts.modal.clone();
     mo.n_modes = Some(nt + 6);
     let solve = Solve { build, modal: mo };
-    let results: Vec<BladedModalResult> = speeds
+    let results: Vec<ModalResult> = speeds
         .par_iter()
         .map(|&s| {
             let r = solve.result(s);
@@ -178,7 +177,7 @@ pub fn bladed_campbell_with(
             r
         })
         .collect::<Result<_>>()?;
-    let flex: Vec<Vec<BladedMode>> = results
+    let flex: Vec<Vec<Mode>> = results
         .iter()
         .map(|r| r.flexible().cloned().collect())
         .collect();
@@ -195,7 +194,7 @@ pub fn bladed_campbell_with(
         critical::crossings(&solve, speeds, &tracked.modes, &modes, opts, n_blades)?;
     let mut notes: Vec<String> = Vec::new();
     for r in &results {
-        for n in &r.notes {
+        for n in r.notes() {
             // Step counts differ per speed: keep the first of each kind of note.
             let head: String = n.chars().take(24).collect();
             if !notes.iter().any(|x| x.starts_with(&head)) {
@@ -222,7 +221,10 @@ pub fn bladed_campbell_with(
     inserted.sort_by(f64::total_cmp);
     Ok(BladedCampbellResult {
         speeds_rad_s: speeds.to_vec(),
-        methods: results.iter().map(|r| r.method).collect(),
+        methods: results
+            .iter()
+            .map(|r| r.method().unwrap_or(BladedMethod::Eigen))
+            .collect(),
         notes,
         modes,
         subdivision_speeds_rad_s: inserted,
@@ -238,8 +240,8 @@ fn common_blade_count(build: &Build<'_>, speed: f64) -> Option<usize> {
 }
 
 /// The track of modes `ms` (one per speed) in the frame most of them are measured in.
-fn summarize(speeds: &[f64], ms: &[BladedMode], min_mac: f64) -> BladedTrack {
-    let frame = majority(ms.iter().map(|m| m.frame), ms[0].frame);
+fn summarize(speeds: &[f64], ms: &[Mode], min_mac: f64) -> BladedTrack {
+    let frame = majority(ms.iter().map(|m| m.frame()), ms[0].frame());
     let moving = speeds
         .iter()
         .zip(ms)
@@ -248,8 +250,12 @@ fn summarize(speeds: &[f64], ms: &[BladedMode], min_mac: f64) -> BladedTrack {
     let at: Vec<(f64, Frame)> = ms.iter().map(|m| m.frequency_or_own(frame)).collect();
     BladedTrack {
         kind: majority(ms.iter().map(|m| m.kind), ms[0].kind),
-        nodal_diameter: majority(ms.iter().map(|m| m.nodal_diameter), None),
-        couples_with: majority(ms.iter().map(|m| m.couples_with), None),
+        nodal_diameter: majority(ms.iter().map(|m| m.nodal_diameter()), None),
+        couples_with: majority(
+            ms.iter()
+                .map(|m| m.blades.as_ref().and_then(|b| b.couples_with)),
+            None,
+        ),
         whirl: majority(moving, ms[0].whirl),
         frame,
         damped_frequency_rad_s: at.iter().map(|a| a.0).collect(),
@@ -264,11 +270,11 @@ fn summarize(speeds: &[f64], ms: &[BladedMode], min_mac: f64) -> BladedTrack {
             .map(|(m, a)| log_dec(m.eigenvalue_re, a.0))
             .collect(),
         frame_at: at.iter().map(|a| a.1).collect(),
-        inertial_frequency_rad_s: ms.iter().map(|m| m.inertial_frequency_rad_s).collect(),
-        rotating_frequency_rad_s: ms.iter().map(|m| m.rotating_frequency_rad_s).collect(),
+        inertial_frequency_rad_s: ms.iter().map(|m| m.frequency_in(Frame::Inertial)).collect(),
+        rotating_frequency_rad_s: ms.iter().map(|m| m.frequency_in(Frame::Rotating)).collect(),
         kind_at: ms.iter().map(|m| m.kind).collect(),
-        nodal_diameter_at: ms.iter().map(|m| m.nodal_diameter).collect(),
-        blade_energy_fraction: ms.iter().map(|m| m.blade_energy_fraction).collect(),
+        nodal_diameter_at: ms.iter().map(|m| m.nodal_diameter()).collect(),
+        blade_energy_fraction: ms.iter().map(|m| m.blade_energy_fraction()).collect(),
         min_mac: (min_mac * 1e6).round() / 1e6,
     }
 }

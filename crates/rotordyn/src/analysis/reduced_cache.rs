@@ -33,13 +33,18 @@ pub(crate) struct BlockProblem {
 
 impl BandCache {
     /// Caches the block `idx` of `sys`; `None` when some bearing entry at `speeds` falls
-    /// outside the band of the structure (the caller then uses dense blocks).
+    /// outside the band of the structure or the rotor has Ω²-dependent stiffness (the
+    /// caller then uses dense blocks).
     pub fn new(
         sys: &RotorSystem,
         idx: &[usize],
         basis: &ReducedBasis,
         speeds: &[f64],
     ) -> Option<BandCache> {
+        if sys.has_spin_stiffness() {
+            // Ω²-dependent (flexible-disk) stiffness is not in this cache: dense blocks.
+            return None;
+        }
         let mut local = vec![usize::MAX; sys.n()];
         for (l, &g) in idx.iter().enumerate() {
             local[g] = l;
