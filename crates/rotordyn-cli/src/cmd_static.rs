@@ -34,6 +34,10 @@ pub struct StaticArgs {
     /// Speed at which bearing coefficients are evaluated (rpm by default; rpm, rad/s, hz).
     #[arg(long, default_value = "0")]
     speed: String,
+    /// Leave the nonlinear elements (ball bearings, SFDs, rubs, cubic springs) out: linear
+    /// supports only.
+    #[arg(long)]
+    no_nonlinear: bool,
     #[command(flatten)]
     output: OutputArgs,
 }
@@ -92,8 +96,12 @@ pub fn run(a: &StaticArgs) -> Result<()> {
             .map(|s| parse_load(s))
             .collect::<Result<_>>()?,
         speed: units::parse_speed(&a.speed)?,
+        nonlinear: !a.no_nonlinear,
     };
     let r = static_analysis(model, sys, &opts)?;
+    for w in &r.warnings {
+        eprintln!("warning: {w}");
+    }
     if a.output.json {
         outln!("{}", serde_json::to_string_pretty(&r)?);
     } else {
@@ -104,6 +112,9 @@ pub fn run(a: &StaticArgs) -> Result<()> {
             .with_context(|| format!("{}: cannot create directory", dir.display()))?;
         write(dir, "static.csv", &static_csv(&r))?;
         write(dir, "reactions.csv", &reactions_csv(&r))?;
+        if !r.nonlinear_forces.is_empty() {
+            write(dir, "nonlinear_forces.csv", &nonlinear_csv(&r))?;
+        }
         write(dir, "deflection.svg", &deflection_svg(&r))?;
         write(dir, "bending_moment.svg", &moment_svg(&r))?;
     }
@@ -186,6 +197,9 @@ fn static_table(r: &StaticResult) -> String {
         &["bearing", "kind", "node", "to", "Fx [N]", "Fy [N]"],
         &rows,
     ));
+    if !r.nonlinear_forces.is_empty() {
+        s.push_str(&nonlinear_table(r));
+    }
     s.push_str(&format!(
         "\nTotal weight {:.3} N (Wx {:.3}, Wy {:.3}); applied loads Fx {:.3}, Fy {:.3} N\n",
         r.total_weight_n, r.weight_n[0], r.weight_n[1], r.applied_load_n[0], r.applied_load_n[1]
@@ -246,6 +260,47 @@ fn reactions_csv(r: &StaticResult) -> String {
             b.fx_n,
             b.fy_n
         ));
+    }
+    s
+}
+
+/// Forces of the nonlinear elements at the equilibrium (ball loads, contact forces).
+fn nonlinear_table(r: &StaticResult) -> String {
+    let rows: Vec<Vec<String>> = r
+        .nonlinear_forces
+        .iter()
+        .flat_map(|f| {
+            f.dofs.iter().zip(&f.force).map(|(d, v)| {
+                let unit = if d.ends_with(" rx") || d.ends_with(" ry") || d.ends_with(" rz") {
+                    "N·m"
+                } else {
+                    "N"
+                };
+                vec![f.element.clone(), d.clone(), fixed(*v, 3), unit.to_string()]
+            })
+        })
+        .collect();
+    let mut s = format!(
+        "\nNonlinear elements included ({}), force on the rotor",
+        r.nonlinear_elements.join(", ")
+    );
+    if let Some(n) = &r.newton {
+        s.push_str(&format!(
+            " — Newton: {} load step(s), {} iterations",
+            n.load_steps, n.iterations
+        ));
+    }
+    s.push('\n');
+    s.push_str(&render(&["element", "dof", "force", "unit"], &rows));
+    s
+}
+
+fn nonlinear_csv(r: &StaticResult) -> String {
+    let mut s = String::from("element,dof,force\n");
+    for f in &r.nonlinear_forces {
+        for (d, v) in f.dofs.iter().zip(&f.force) {
+            s.push_str(&format!("{},{},{}\n", csv_text(&f.element), d, v));
+        }
     }
     s
 }

@@ -135,3 +135,67 @@ fn bad_arguments_fail_cleanly() {
         );
     }
 }
+
+const BALL_ROTOR: &str = r#"
+[dofs]
+torsion = false
+axial = false
+[materials.steel]
+E = 211e9
+G = 81.2e9
+rho = 7810.0
+[[shaft]]
+length = 0.4
+od = 0.04
+material = "steel"
+elements = 4
+[[disk]]
+node = 2
+mass = 10.0
+Id = 0.02
+Ip = 0.04
+[[ball_bearing]]
+node = 0
+n_balls = 8
+k_hertz = 1e10
+clearance = 5e-6
+r_inner = 0.02
+r_outer = 0.03
+tag = "bb left"
+[[ball_bearing]]
+node = 4
+n_balls = 8
+k_hertz = 1e10
+clearance = 5e-6
+r_inner = 0.02
+r_outer = 0.03
+tag = "bb right"
+"#;
+
+#[test]
+fn static_with_ball_bearings_reports_ball_loads_and_included_elements() {
+    let dir = std::env::temp_dir().join(format!("rotordyn-static-ball-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("ball.toml");
+    std::fs::write(&path, BALL_ROTOR).unwrap();
+    let p = path.to_str().unwrap();
+    let v = json(&["static", p, "--json"]);
+    let w = v["total_weight_n"].as_f64().unwrap();
+    let forces = v["nonlinear_forces"].as_array().unwrap();
+    assert_eq!(forces.len(), 2);
+    let balls: f64 = forces.iter().map(|f| f["force"][1].as_f64().unwrap()).sum();
+    assert!((balls - w).abs() < 1e-9 * w, "{balls} vs {w}");
+    assert_eq!(v["nonlinear_elements"].as_array().unwrap().len(), 2);
+    let sag = -v["nodes"][0]["y_m"].as_f64().unwrap();
+    assert!(sag > 5e-6 && sag < 2e-5, "{sag}");
+    // Text output names the elements and their loads; --no-nonlinear warns and fails
+    // (nothing else supports the rotor).
+    let o = run(&["static", p]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("Nonlinear elements included (bb left (node 0), bb right (node 4))"));
+    let o = run(&["static", p, "--no-nonlinear"]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("left out"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -16,6 +16,7 @@ pub mod signal;
 pub mod solver;
 pub mod stability;
 pub mod static_load;
+pub mod static_newton;
 pub mod sweep;
 pub mod transient;
 pub mod ucs;

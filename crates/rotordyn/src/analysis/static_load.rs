@@ -1,8 +1,9 @@
 //! Static analysis: deflection, bearing reactions, shear force and bending moment under gravity
 //! and given static loads.
 //!
-//! Solves K q = f on the lateral DOFs with the bearing stiffness evaluated at a chosen speed
-//! (cross-coupling included as it is). Gravity loads are M·a with a = g on every x/y
+//! Solves K q − f_nl(q) = f on the lateral DOFs with the bearing stiffness evaluated at a
+//! chosen speed (cross-coupling included as it is) and the model's nonlinear elements (ball
+//! bearings, SFDs, rubs, cubic springs) by Newton's method ([`crate::analysis::static_newton`]). Gravity loads are M·a with a = g on every x/y
 //! translational DOF (consistent element loads; disks and point masses at their nodes). See
 //! docs/theory/static.md for the equations and sign conventions.
 
@@ -17,6 +18,9 @@ use crate::linalg::band::BandMatrix;
 use crate::model::{BearingKind, Model};
 
 pub use crate::model::loads::{StaticLoad, STANDARD_GRAVITY};
+pub use nonlinear::NonlinearForce;
+
+mod nonlinear;
 
 /// Options of [`static_analysis`].
 #[derive(Debug, Clone)]
@@ -27,6 +31,8 @@ pub struct StaticOptions {
     pub loads: Vec<StaticLoad>,
     /// Rotor speed at which the bearing coefficients are evaluated, rad/s.
     pub speed: f64,
+    /// Include the model's nonlinear elements (default true; false: linear supports only).
+    pub nonlinear: bool,
 }
 
 impl Default for StaticOptions {
@@ -35,6 +41,7 @@ impl Default for StaticOptions {
             gravity: [0.0, -STANDARD_GRAVITY],
             loads: vec![],
             speed: 0.0,
+            nonlinear: true,
         }
     }
 }
@@ -141,6 +148,23 @@ pub struct StaticResult {
     pub total_weight_n: f64,
     /// Sum of the given static loads `[Fx, Fy]`, N.
     pub applied_load_n: [f64; 2],
+    /// Labels of the nonlinear elements included in the equilibrium.
+    pub nonlinear_elements: Vec<String>,
+    /// Force of each included nonlinear element on the rotor (ball loads, rub contact, …).
+    pub nonlinear_forces: Vec<NonlinearForce>,
+    /// Load steps and Newton iterations of the nonlinear solve (`None`: linear, one solve).
+    pub newton: Option<NewtonStats>,
+    /// Parts of the model left out, and why.
+    pub warnings: Vec<String>,
+}
+
+/// Effort of the nonlinear static solve.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct NewtonStats {
+    /// Load steps of the ramp (1: the full load at once).
+    pub load_steps: usize,
+    /// Newton iterations over all steps.
+    pub iterations: usize,
 }
 
 fn arg(msg: String) -> Error {
@@ -240,7 +264,52 @@ pub fn static_analysis(
         applied[1] += l.fy;
     }
 
-    let q = solve_lateral(sys, opts.speed, &f)?;
+    let mut warnings = Vec::new();
+    let nl = if opts.nonlinear {
+        crate::assembly::nonlinear_build::build_nonlinear(model, sys)?
+    } else {
+        let n = model.nonlinear.sfd.len()
+            + model.nonlinear.rub.len()
+            + model.nonlinear.ball_bearing.len()
+            + model.nonlinear.cubic_spring.len();
+        if n > 0 {
+            warnings.push(format!(
+                "static analysis: {n} nonlinear element(s) left out as asked (linear supports only)"
+            ));
+        }
+        vec![]
+    };
+    for b in &model.nonlinear.blade_rub {
+        warnings.push(format!(
+            "static analysis: blade rub '{}' left out: it acts on blade DOFs, which the static              analysis does not model",
+            b.tag
+        ));
+    }
+    let (q, nonlinear_forces, newton) = if nl.is_empty() {
+        let q = solve_lateral(sys, opts.speed, &f).map_err(|e| match (e, warnings.first()) {
+            (Error::Argument(m), Some(w)) if !opts.nonlinear => {
+                Error::Argument(format!("{m}; note: {w}"))
+            }
+            (e, _) => e,
+        })?;
+        (q, vec![], None)
+    } else {
+        let mut p = nonlinear::LateralStatic::new(sys, opts.speed, &f, &nl);
+        let setup = p.setup();
+        let q0 = vec![0.0; p.dim_lateral()];
+        let sol = crate::analysis::static_newton::solve_static(
+            &mut p,
+            &q0,
+            &setup,
+            "static analysis: nonlinear equilibrium",
+        )?;
+        let forces = p.forces(&sol.q);
+        let stats = NewtonStats {
+            load_steps: sol.load_steps,
+            iterations: sol.iterations,
+        };
+        (p.global(&sol.q), forces, Some(stats))
+    };
 
     let at = |node: usize, d: Dof| dofs.get(node, d).map_or(0.0, |i| q[i] + 0.0);
     let nodes = (0..dofs.n_shaft_nodes())
@@ -302,6 +371,10 @@ pub fn static_analysis(
         weight_n: weight,
         total_weight_n: weight[0].hypot(weight[1]),
         applied_load_n: applied,
+        nonlinear_elements: nl.iter().map(|e| e.label().to_string()).collect(),
+        nonlinear_forces,
+        newton,
+        warnings,
     })
 }
 

@@ -45,6 +45,11 @@ pub trait NonlinearElement: Send + Sync + std::fmt::Debug {
     fn potential(&self, _input: &NlInput) -> f64 {
         0.0
     }
+    /// Length over which the element's force law changes (a clearance), m; `None` if it has
+    /// none. Scales the static Newton's step limit and convergence test.
+    fn length_scale(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// Evaluates an element into owned buffers: (force, ∂f/∂q, ∂f/∂q̇).

@@ -66,6 +66,10 @@ impl NonlinearElement for Rub {
         &self.label
     }
 
+    fn length_scale(&self) -> Option<f64> {
+        (self.params.clearance > 0.0).then_some(self.params.clearance)
+    }
+
     fn dofs(&self) -> &[usize] {
         &self.dofs
     }

@@ -231,6 +231,10 @@ impl NonlinearElement for Sfd {
         &self.label
     }
 
+    fn length_scale(&self) -> Option<f64> {
+        (self.params.clearance > 0.0).then_some(self.params.clearance)
+    }
+
     fn dofs(&self) -> &[usize] {
         &self.dofs
     }

@@ -2,6 +2,8 @@
 
 use super::dia::mul_add;
 use super::FeTransient;
+use crate::analysis::static_newton::{length_scale, solve_static, NewtonSetup, StaticSystem};
+use crate::assembly::Dof;
 use crate::elements::bearing::stamp;
 use crate::error::{Error, Result};
 use crate::integrate::SecondOrderSystem;
@@ -58,7 +60,8 @@ impl FeTransient {
     }
 
     /// Static equilibrium under gravity and the nonlinear forces at time `t` (speed Ω(t),
-    /// no unbalance or harmonic forces), by Newton's method from `q_guess`.
+    /// no unbalance or harmonic forces), by the damped Newton method with load ramp of
+    /// [`crate::analysis::static_newton`] from `q_guess`.
     pub fn static_equilibrium(&mut self, t: f64, q_guess: &[f64]) -> Result<Vec<f64>> {
         let n = self.n;
         if q_guess.len() != n {
@@ -68,41 +71,89 @@ impl FeTransient {
             )));
         }
         self.static_only = true;
-        let out = self.static_newton(t, q_guess);
+        let setup = self.static_setup();
+        let mut p = FeStatic {
+            fe: self,
+            t,
+            z: vec![0.0; n],
+        };
+        let out = solve_static(
+            &mut p,
+            q_guess,
+            &setup,
+            "transient: static start under gravity",
+        );
         self.static_only = false;
-        out
+        out.map(|s| s.q)
     }
 
-    fn static_newton(&mut self, t: f64, q_guess: &[f64]) -> Result<Vec<f64>> {
-        let n = self.n;
-        let mut q = q_guess.to_vec();
-        let z = vec![0.0; n];
-        let mut r = vec![0.0; n];
-        for _ in 0..50 {
-            self.residual(t, &q, &z, &z, &mut r)?;
-            self.factor_newton(t, &q, &z, &z, 0.0, 0.0, 1.0).map_err(|e| {
-                Error::Numerical(format!(
-                    "static equilibrium: stiffness is singular ({e}); a DOF has no support (free torsion or axial motion?)"
-                ))
-            })?;
-            self.solve_newton(&mut r)?;
-            let mut dmax = 0.0f64;
-            let mut qmax = 0.0f64;
-            for (qi, di) in q.iter_mut().zip(&r) {
-                *qi -= di;
-                dmax = dmax.max(di.abs());
-                qmax = qmax.max(qi.abs());
-            }
-            if !dmax.is_finite() {
-                break;
-            }
-            if dmax <= 1e-12 * qmax.max(1e-9) {
-                return Ok(q);
+    /// Scales (smallest clearance for translations, that over the span for rotations) and
+    /// the elements' coordinates for [`solve_static`].
+    fn static_setup(&self) -> NewtonSetup {
+        let l = length_scale(&self.nl);
+        let z = &self.dofs.node_z;
+        let span = z.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+            - z.iter().cloned().fold(f64::INFINITY, f64::min);
+        let span = if span.is_finite() && span > 0.0 {
+            span
+        } else {
+            1.0
+        };
+        let mut scale = vec![l; self.n];
+        for node in &self.index {
+            for d in [Dof::Rx, Dof::Ry, Dof::Rz] {
+                if let Some(i) = node[d as usize] {
+                    scale[i] = l / span;
+                }
             }
         }
-        Err(Error::Numerical(
-            "static equilibrium: Newton's method did not converge in 50 iterations".into(),
-        ))
+        let elements = (0..self.nl.len())
+            .map(|e| {
+                (
+                    self.nl[e].label().to_string(),
+                    self.nl_map[self.nl_off[e]..self.nl_off[e + 1]].to_vec(),
+                )
+            })
+            .collect();
+        NewtonSetup {
+            scale,
+            elements,
+            nonlinear: !self.nl.is_empty(),
+        }
+    }
+}
+
+/// [`FeTransient`] in static mode as a [`StaticSystem`]: r = K q − f_nl − λ f_gravity.
+struct FeStatic<'a> {
+    fe: &'a mut FeTransient,
+    t: f64,
+    z: Vec<f64>,
+}
+
+impl StaticSystem for FeStatic<'_> {
+    fn dim(&self) -> usize {
+        self.fe.n
+    }
+
+    fn residual(&mut self, q: &[f64], lambda: f64, r: &mut [f64]) -> Result<()> {
+        self.fe.residual(self.t, q, &self.z, &self.z, r)?;
+        for (ri, g) in r.iter_mut().zip(&self.fe.gravity) {
+            *ri += (1.0 - lambda) * g;
+        }
+        Ok(())
+    }
+
+    fn factor(&mut self, q: &[f64], mu: f64) -> Result<()> {
+        self.fe
+            .factor_newton(self.t, q, &self.z, &self.z, mu, 0.0, 1.0)
+    }
+
+    fn solve(&mut self, b: &mut [f64]) -> Result<()> {
+        self.fe.solve_newton(b)
+    }
+
+    fn dof_name(&self, i: usize) -> String {
+        self.fe.dof_name(i)
     }
 }
 
