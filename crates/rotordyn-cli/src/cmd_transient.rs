@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::transient::{
-    self, summarize, Method, PostOptions, TransientOptions, TransientRun,
+    self, summarize, Method, PostOptions, SignalSpec, TransientOptions, TransientRun,
 };
 use rotordyn::assembly::Rotor;
 use rotordyn::integrate::{DopriOptions, HhtOptions, SdirkOptions, SpeedProfile};
@@ -72,6 +72,14 @@ pub struct TransientArgs {
     /// models: stations 1, 2, 3).
     #[arg(long, value_delimiter = ',')]
     nodes: Vec<usize>,
+    /// Scalar channel NODE:DOF, DOF one of x, y, z, rx, ry, rz (repeatable or comma
+    /// separated): time history, spectrum and peak/RMS beside the orbits.
+    #[arg(long = "channel", value_name = "NODE:DOF", value_delimiter = ',')]
+    channels: Vec<String>,
+    /// Record the forces of every nonlinear element as channels (SFD film and transmitted
+    /// force, rub normal and friction force, ball-bearing load).
+    #[arg(long)]
+    element_forces: bool,
     /// Revolutions discarded before the steady window (default: half the run at constant
     /// speed, none for a run-up).
     #[arg(long)]
@@ -372,6 +380,7 @@ pub fn run(a: &TransientArgs) -> Result<()> {
             .collect::<Result<Vec<_>>>()?,
         gravity: a.gravity,
         nodes: a.nodes.clone(),
+        signals: signal_specs(a)?,
     };
     let run = simulate(&rotor, &opts)?;
     for w in &run.warnings {
@@ -400,4 +409,20 @@ pub fn run(a: &TransientArgs) -> Result<()> {
         transient_out::write_transient(dir, &run, &post, a.binary)?;
     }
     Ok(())
+}
+
+/// The scalar channels asked for by `--channel` and `--element-forces`.
+fn signal_specs(a: &TransientArgs) -> Result<Vec<SignalSpec>> {
+    let mut v = a
+        .channels
+        .iter()
+        .map(|c| {
+            let (node, dof) = crate::parse::parse_node_dof(c, "--channel")?;
+            Ok(SignalSpec::Dof { node, dof })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    if a.element_forces {
+        v.push(SignalSpec::Forces);
+    }
+    Ok(v)
 }

@@ -270,6 +270,7 @@ pub fn sweep_point(
         harmonics: vec![],
         gravity: opts.gravity,
         nodes: opts.nodes.clone(),
+        signals: vec![],
     };
     let mut p = prepare(rotor, None, &t_opts)?;
     let n = p.sys.dim();

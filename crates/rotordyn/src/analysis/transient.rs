@@ -5,12 +5,14 @@
 //! once-per-revolution samples, spectra and, for run-ups, a waterfall.
 
 mod post;
+mod signals;
 mod start;
 
 pub use post::{
     summarize, AxisSummary, ChannelSignals, ChannelSummary, Dominant, PostOptions, Tracked1x,
     TrackedPeak, TransientPost, TransientSummary,
 };
+pub use signals::{Signal, SignalLine, SignalSpec, SignalSummary};
 pub use start::{gravity_load, gravity_sag};
 
 use std::time::Instant;
@@ -92,6 +94,8 @@ pub struct TransientOptions {
     pub gravity: bool,
     /// Nodes whose x, y motion is recorded (empty: the unbalance nodes, else every node).
     pub nodes: Vec<usize>,
+    /// Scalar channels beside the orbits: single DOFs, nonlinear element forces.
+    pub signals: Vec<SignalSpec>,
 }
 
 impl Default for TransientOptions {
@@ -105,6 +109,7 @@ impl Default for TransientOptions {
             harmonics: vec![],
             gravity: false,
             nodes: vec![],
+            signals: vec![],
         }
     }
 }
@@ -130,6 +135,8 @@ pub struct TransientRun {
     pub elapsed_s: f64,
     /// Conditions of the model that make the results questionable (e.g. a free twist).
     pub warnings: Vec<String>,
+    /// Scalar channels (single DOFs, element forces) at the output times.
+    pub signals: Vec<Signal>,
 }
 
 /// Warnings for nonlinear elements `nl` that put a torque on the torsion DOFs of `sys` when
@@ -233,6 +240,10 @@ pub struct Prepared<'a> {
     pub nonlinear: Vec<String>,
     /// Warnings about the model (e.g. a free twist).
     pub warnings: Vec<String>,
+    /// How the scalar channels come from the recorded columns.
+    pub(crate) sources: Vec<signals::Source>,
+    /// Copies of the nonlinear elements for the force channels.
+    pub(crate) probes: Vec<Box<dyn NonlinearElement>>,
 }
 
 /// Builds the system of `rotor` for a run with `opts`: its model's nonlinear elements, or
@@ -243,17 +254,51 @@ pub fn prepare<'a>(
     opts: &TransientOptions,
 ) -> Result<Prepared<'a>> {
     let bladed = rotor.bladed_at(opts.speed.speed(0.0))?;
+    let forces = opts.signals.contains(&SignalSpec::Forces);
+    let probes = match (&nl, forces) {
+        (_, false) => vec![],
+        (None, true) => rotor.nonlinear_elements(bladed.as_ref())?,
+        (Some(_), true) => {
+            return Err(Error::Argument(
+                "transient: force channels need the model's own nonlinear elements".into(),
+            ))
+        }
+    };
     let nl = match nl {
         Some(nl) => nl,
         None => rotor.nonlinear_elements(bladed.as_ref())?,
     };
-    match (rotor, bladed) {
-        (Rotor::Fe { sys, .. }, _) => fe_prepare(rotor, sys, nl, opts),
-        (_, Some(b)) => bladed_prepare(rotor, b, nl, opts),
-        (_, None) => Err(Error::Argument(
-            "transient: a bladed rotor without a bladed system".into(),
-        )),
-    }
+    let mut p = match (rotor, bladed) {
+        (Rotor::Fe { sys, .. }, _) => fe_prepare(rotor, sys, nl, opts)?,
+        (_, Some(b)) => bladed_prepare(rotor, b, nl, opts)?,
+        (_, None) => {
+            return Err(Error::Argument(
+                "transient: a bladed rotor without a bladed system".into(),
+            ))
+        }
+    };
+    let n = p.sys.dim();
+    let coord = |node: usize, dof: Dof| -> Result<usize> {
+        let c = match rotor {
+            Rotor::Fe { sys, .. } => sys.dofs.get(node, dof).ok_or_else(|| {
+                Error::Argument(format!(
+                    "node {node} has no {} DOF (shaft nodes 0..{}; [dofs] switches groups off)",
+                    dof.name(),
+                    sys.dofs.n_shaft_nodes().saturating_sub(1)
+                ))
+            })?,
+            _ => rotor.coordinate(node, dof)?,
+        };
+        if c < n {
+            Ok(c)
+        } else {
+            Err(Error::Argument(format!("coordinate {c} is not integrated")))
+        }
+    };
+    let label = |node: usize| rotor.node_label(node);
+    p.sources = signals::sources(&opts.signals, &coord, &label, &probes, &mut p.record)?;
+    p.probes = probes;
+    Ok(p)
 }
 
 /// The recorded nodes: asked for, else the unbalance nodes (finite-element rotors), else the
@@ -324,6 +369,8 @@ fn fe_prepare<'a>(
         channels,
         nonlinear: labels,
         warnings,
+        sources: vec![],
+        probes: vec![],
     })
 }
 
@@ -398,6 +445,8 @@ fn bladed_prepare<'a>(
         channels,
         nonlinear: labels,
         warnings,
+        sources: vec![],
+        probes: vec![],
     })
 }
 
@@ -471,6 +520,8 @@ fn finish(
         channels,
         nonlinear,
         warnings,
+        sources,
+        probes,
     } = p;
     let start = Instant::now();
     let mut result = integrate_chunked(
@@ -484,6 +535,7 @@ fn finish(
     )?;
     let profile = opts.speed;
     result.set_angles(|t| profile.angle(t));
+    let signals = signals::evaluate(&sources, &probes, &result, &profile);
     Ok(TransientRun {
         speed_rad_s: result.times.iter().map(|&t| profile.speed(t)).collect(),
         result,
@@ -493,6 +545,7 @@ fn finish(
         nonlinear,
         elapsed_s: start.elapsed().as_secs_f64(),
         warnings,
+        signals,
     })
 }
 

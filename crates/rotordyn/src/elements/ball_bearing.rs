@@ -98,6 +98,31 @@ impl NonlinearElement for BallBearing {
             .copy_from_slice(&[-p.damping, 0.0, 0.0, -p.damping]);
     }
 
+    fn force_channels(&self, input: &NlInput) -> Vec<(String, &'static str, f64)> {
+        let p = &self.params;
+        let cage = p.cage_angle(input.angle);
+        let step = 2.0 * PI / p.n_balls as f64;
+        let (mut fx, mut fy, mut fmax) = (0.0, 0.0, 0.0f64);
+        for j in 0..p.n_balls {
+            let (s, c) = (cage + step * j as f64).sin_cos();
+            let d = input.q[0] * c + input.q[1] * s - p.clearance;
+            if d > 0.0 {
+                let fb = p.k_hertz * d * d.sqrt();
+                fx -= fb * c;
+                fy -= fb * s;
+                fmax = fmax.max(fb);
+            }
+        }
+        // Force on the housing (the reaction of the balls' force on the journal) and the
+        // load of the most loaded ball.
+        vec![
+            ("Fx".into(), "N", -fx),
+            ("Fy".into(), "N", -fy),
+            ("F".into(), "N", fx.hypot(fy)),
+            ("max_ball_load".into(), "N", fmax),
+        ]
+    }
+
     fn potential(&self, input: &NlInput) -> f64 {
         let p = &self.params;
         let cage = p.cage_angle(input.angle);

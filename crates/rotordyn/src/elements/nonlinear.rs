@@ -50,6 +50,30 @@ pub trait NonlinearElement: Send + Sync + std::fmt::Debug {
     fn length_scale(&self) -> Option<f64> {
         None
     }
+    /// Named force channels at `input` for transient output: (name, unit, value). The
+    /// default is the generalised force on each DOF (`f0`, `f1`, …).
+    fn force_channels(&self, input: &NlInput) -> Vec<(String, &'static str, f64)> {
+        evaluate_owned_dyn(self, input)
+            .into_iter()
+            .enumerate()
+            .map(|(k, v)| (format!("f{k}"), "N", v))
+            .collect()
+    }
+}
+
+/// The force of `el` at `input` (no Jacobians kept).
+fn evaluate_owned_dyn<E: NonlinearElement + ?Sized>(el: &E, input: &NlInput) -> Vec<f64> {
+    let n = el.dofs().len();
+    let (mut f, mut dq, mut dv) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n * n]);
+    el.evaluate(
+        input,
+        &mut NlOutput {
+            f: &mut f,
+            dfdq: &mut dq,
+            dfdv: &mut dv,
+        },
+    );
+    f
 }
 
 /// Evaluates an element into owned buffers: (force, ∂f/∂q, ∂f/∂q̇).

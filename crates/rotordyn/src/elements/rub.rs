@@ -141,6 +141,36 @@ impl NonlinearElement for Rub {
         }
     }
 
+    fn force_channels(&self, input: &NlInput) -> Vec<(String, &'static str, f64)> {
+        let p = &self.params;
+        let n = self.dofs.len();
+        let mut f = vec![0.0; n];
+        let (mut dq, mut dv) = (vec![0.0; n * n], vec![0.0; n * n]);
+        self.evaluate(
+            input,
+            &mut NlOutput {
+                f: &mut f,
+                dfdq: &mut dq,
+                dfdv: &mut dv,
+            },
+        );
+        let pos = [input.q[0] - p.stator[0], input.q[1] - p.stator[1]];
+        let r = pos[0].hypot(pos[1]);
+        // Normal (outward, compressive positive) and tangential parts of −F (on the stator).
+        let (normal, friction) = if r > 0.0 {
+            let (nx, ny) = (pos[0] / r, pos[1] / r);
+            (-(f[0] * nx + f[1] * ny), -(-f[0] * ny + f[1] * nx))
+        } else {
+            (0.0, 0.0)
+        };
+        vec![
+            ("normal".into(), "N", normal),
+            ("friction".into(), "N", friction),
+            ("Fx".into(), "N", -f[0]),
+            ("Fy".into(), "N", -f[1]),
+        ]
+    }
+
     fn potential(&self, input: &NlInput) -> f64 {
         let p = &self.params;
         let r = (input.q[0] - p.stator[0]).hypot(input.q[1] - p.stator[1]);

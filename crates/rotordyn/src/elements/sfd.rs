@@ -279,6 +279,29 @@ impl NonlinearElement for Sfd {
         }
     }
 
+    fn force_channels(&self, input: &NlInput) -> Vec<(String, &'static str, f64)> {
+        let (pos, vel) = self.journal(input.q, input.v);
+        let (film, ..) = film_force(&self.params, pos, vel);
+        let (fc, ..) = contact_force(&self.params, pos, vel);
+        let (ks, cs) = (self.params.spring_stiffness, self.params.spring_damping);
+        // Force on the housing: film, housing contact and centring spring, reacted.
+        let tx = -(film[0] + fc[0] - ks * input.q[0] - cs * input.v[0]);
+        let ty = -(film[1] + fc[1] - ks * input.q[1] - cs * input.v[1]);
+        vec![
+            ("film_Fx".into(), "N", film[0]),
+            ("film_Fy".into(), "N", film[1]),
+            ("film_F".into(), "N", film[0].hypot(film[1])),
+            ("transmitted_Fx".into(), "N", tx),
+            ("transmitted_Fy".into(), "N", ty),
+            ("transmitted_F".into(), "N", tx.hypot(ty)),
+            (
+                "eccentricity_ratio".into(),
+                "-",
+                pos[0].hypot(pos[1]) / self.params.clearance,
+            ),
+        ]
+    }
+
     fn potential(&self, input: &NlInput) -> f64 {
         let (pos, _) = self.journal(input.q, input.v);
         let pen = pos[0].hypot(pos[1]) - self.params.clearance;

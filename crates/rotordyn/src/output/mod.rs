@@ -9,6 +9,7 @@ pub mod forced;
 pub mod hb_out;
 pub mod plots;
 pub mod run_up_out;
+pub mod signals_out;
 pub mod svg;
 pub mod sweep_out;
 pub mod table;

@@ -111,6 +111,7 @@ pub fn transient_table(s: &TransientSummary) -> String {
         &rows,
     ));
     out.push_str(&super::run_up_out::tracked_table(s));
+    out.push_str(&super::signals_out::signals_table(s));
     out
 }
 
@@ -410,5 +411,11 @@ pub fn write_transient(
     names.push("spectra.csv".into());
     write_poincare_csv(&dir.join("poincare.csv"), post)?;
     names.push("poincare.csv".into());
+    if !run.signals.is_empty() {
+        super::signals_out::write_signals_csv(&dir.join("signals.csv"), run)?;
+        names.push("signals.csv".into());
+        super::signals_out::write_signal_spectra_csv(&dir.join("signal_spectra.csv"), post)?;
+        names.push("signal_spectra.csv".into());
+    }
     Ok(names)
 }

@@ -3,6 +3,7 @@
 
 use serde::Serialize;
 
+use super::signals::{summary as signal_summary, SignalSummary};
 use super::{Channel, TransientRun};
 use crate::analysis::signal::{
     self, amplitude, harmonic_fit, order_track, peaks, poincare_period, steady_start, OrderTrack,
@@ -142,6 +143,8 @@ pub struct TransientSummary {
     pub elapsed_s: f64,
     /// One entry per recorded orbit.
     pub channels: Vec<ChannelSummary>,
+    /// One entry per scalar channel (single DOFs, nonlinear element forces).
+    pub signals: Vec<SignalSummary>,
     /// Conditions of the model that make the results questionable.
     pub warnings: Vec<String>,
 }
@@ -172,6 +175,8 @@ pub struct TransientPost {
     pub steady_end: usize,
     /// Per-orbit spectra and samples, in the order of the channels.
     pub signals: Vec<ChannelSignals>,
+    /// Steady-window spectra of the scalar channels, in the order of `summary.signals`.
+    pub signal_spectra: Vec<Spectrum>,
 }
 
 /// Post-processes `run`.
@@ -212,6 +217,20 @@ pub fn summarize(run: &TransientRun, opts: &PostOptions) -> Result<TransientPost
         channels.push(cs);
         signals.push(sig);
     }
+    let mut scalar = vec![];
+    let mut signal_spectra = vec![];
+    for sig in &run.signals {
+        let (s, sp) = signal_summary(
+            sig,
+            &sig.values[window.clone()],
+            dt,
+            mean_speed,
+            opts.max_peaks,
+            opts.peak_threshold,
+        )?;
+        scalar.push(s);
+        signal_spectra.push(sp);
+    }
     Ok(TransientPost {
         summary: TransientSummary {
             method: r.method.clone(),
@@ -227,11 +246,13 @@ pub fn summarize(run: &TransientRun, opts: &PostOptions) -> Result<TransientPost
             stats: r.stats,
             elapsed_s: run.elapsed_s,
             channels,
+            signals: scalar,
             warnings: run.warnings.clone(),
         },
         steady_start: s0,
         steady_end: s1,
         signals,
+        signal_spectra,
     })
 }
 
