@@ -211,6 +211,7 @@ fn point_load_at_midspan() {
             ..Default::default()
         }],
         speed: 0.0,
+        nonlinear: true,
     };
     let r = run(&model, &opts);
     let (sag, _) = midspan_sag(&r);

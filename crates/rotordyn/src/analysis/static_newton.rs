@@ -156,11 +156,12 @@ fn newton(
         let mut dq = r.clone();
         let mut ok = false;
         for _ in 0..12 {
-            if sys.factor(&q, mu).is_ok() && sys.solve(&mut dq).is_ok() {
-                if dq.iter().all(|v| v.is_finite()) {
-                    ok = true;
-                    break;
-                }
+            if sys.factor(&q, mu).is_ok()
+                && sys.solve(&mut dq).is_ok()
+                && dq.iter().all(|v| v.is_finite())
+            {
+                ok = true;
+                break;
             }
             mu = if mu == 0.0 { MU0 } else { mu * 10.0 };
             dq.copy_from_slice(&r);
@@ -209,14 +210,10 @@ fn newton(
         q.copy_from_slice(&trial);
         r.copy_from_slice(&rt);
         phi = merit(&r, s);
-        let full = alpha == 1.0;
         if alpha == cap && cap < 1.0 {
             radius *= 4.0;
         } else if alpha < cap {
             radius = (alpha * len).max(1e-3);
-        }
-        if full && mu == 0.0 && len <= STEP_TOL {
-            return Ok(q);
         }
         if phi == 0.0 {
             return Ok(q);
