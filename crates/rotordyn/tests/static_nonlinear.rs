@@ -4,7 +4,7 @@
 use std::f64::consts::PI;
 
 use rotordyn::analysis::static_load::{static_analysis, StaticOptions, STANDARD_GRAVITY};
-use rotordyn::analysis::transient::{run, TransientOptions};
+use rotordyn::analysis::transient::{run, SignalSpec, TransientOptions};
 use rotordyn::assembly::nonlinear_build::build_nonlinear;
 use rotordyn::assembly::{Dof, Rotor, RotorSystem};
 use rotordyn::integrate::{FeOptions, FeTransient, SpeedProfile};
@@ -205,6 +205,7 @@ fn gravity_transient_on_ball_bearings_starts_at_the_static_equilibrium() {
         samples_per_rev: 4096,
         gravity: true,
         nodes: vec![0, 2],
+        signals: vec![SignalSpec::Forces],
         ..Default::default()
     };
     let r = run(&rotor, &opts, &mut |_| {}).unwrap();
@@ -230,6 +231,24 @@ fn gravity_transient_on_ball_bearings_starts_at_the_static_equilibrium() {
         "max velocity {vmax:e} vs drop {v_drop:e}"
     );
     assert!(dev < 0.05, "disk sag deviates {dev:e} relative");
+    // Ball-load channels at the start: each bearing carries W/2, the bottom ball (θ = 270°)
+    // k_h (d − c)^{3/2} with d the bisection sag.
+    let half = 0.5 * st.total_weight_n;
+    let d = invert_hertz(half);
+    let get = |name: &str| {
+        r.signals
+            .iter()
+            .find(|s| s.label == name)
+            .unwrap_or_else(|| panic!("no channel {name}"))
+            .values[0]
+    };
+    let f = get("bb left (node 0) F");
+    assert!((f - half).abs() < 1e-8 * half, "{f} vs {half}");
+    assert!((get("bb left (node 0) Fy") + half).abs() < 1e-8 * half);
+    let bottom = K_HERTZ * (d - CLEARANCE).powf(1.5);
+    let top = get("bb right (node 4) max_ball_load");
+    assert!((top - bottom).abs() < 1e-7 * bottom, "{top} vs {bottom}");
+    eprintln!("ball loads at the start: bearing {f:.3} N, bottom ball {top:.3} N");
     eprintln!(
         "gravity transient on ball bearings: disk sag {:.4} µm, max |v| {vmax:.3e} m/s \
          (drop {v_drop:.3e}), max relative deviation {dev:.2e}",
