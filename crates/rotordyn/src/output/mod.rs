@@ -11,6 +11,7 @@ pub mod hb_out;
 pub mod modal_out;
 pub mod plots;
 pub mod run_up_out;
+pub mod signals_out;
 pub mod svg;
 pub mod sweep_out;
 pub mod table;
