@@ -6,6 +6,7 @@ use faer::linalg::matmul::matmul;
 use faer::{c64, Accum, Mat, Par};
 
 use super::operator::ShiftInvert;
+use super::scalar::KrylovScalar;
 use crate::error::{Error, Result};
 
 /// Deterministic pseudo-random numbers in [−1, 1) for start vectors.
@@ -30,20 +31,20 @@ pub(crate) struct Ritz {
     pub(crate) residual: Vec<f64>,
 }
 
-/// The basis V (N × (m+1)) and the projected matrix H ((m+1) × m).
-pub(crate) struct KrylovBasis {
-    v: Mat<c64>,
-    h: Mat<c64>,
+/// The basis V (N × (m+1)) and the projected matrix H ((m+1) × m), real or complex.
+pub(crate) struct KrylovBasis<T: KrylovScalar> {
+    v: Mat<T>,
+    h: Mat<T>,
     /// Columns of V that carry the decomposition; column `k` is the next (residual) vector.
     k: usize,
-    w: Mat<c64>,
-    coef: Mat<c64>,
+    w: Mat<T>,
+    coef: Mat<T>,
     rng: Lcg,
 }
 
-impl KrylovBasis {
+impl<T: KrylovScalar> KrylovBasis<T> {
     /// Storage for bases of up to `m` vectors of length `n_state`.
-    pub(crate) fn new(n_state: usize, m: usize, seed: u64) -> KrylovBasis {
+    pub(crate) fn new(n_state: usize, m: usize, seed: u64) -> KrylovBasis<T> {
         KrylovBasis {
             v: Mat::zeros(n_state, m + 1),
             h: Mat::zeros(m + 1, m),
@@ -63,30 +64,22 @@ impl KrylovBasis {
     /// operator closed under conjugation, so conjugate pairs converge together).
     pub(crate) fn start_random(&mut self) {
         self.k = 0;
-        self.h.fill(c64::new(0.0, 0.0));
+        self.h.fill(T::ZERO);
         for i in 0..self.v.nrows() {
-            self.v[(i, 0)] = c64::new(self.rng.next(), 0.0);
+            self.v[(i, 0)] = T::from_f64(self.rng.next());
         }
         normalize_col(&mut self.v, 0);
     }
 
     /// Arnoldi steps until the basis has `m` vectors.
-    pub(crate) fn expand(&mut self, op: &mut ShiftInvert, m: usize) -> Result<()> {
+    pub(crate) fn expand(&mut self, op: &mut ShiftInvert<T>, m: usize) -> Result<()> {
         let n = self.v.nrows();
         let m = m.min(self.max_dim()).min(n);
-        let one = c64::new(1.0, 0.0);
+        let one = T::ONE;
         while self.k < m {
             let j = self.k;
-            {
-                let src = self.v.col_as_slice(j).to_vec();
-                op.apply(&src, self.w.col_as_slice_mut(0));
-            }
-            if !self
-                .w
-                .col_as_slice(0)
-                .iter()
-                .all(|v| v.re.is_finite() && v.im.is_finite())
-            {
+            op.apply(self.v.col_as_slice(j), self.w.col_as_slice_mut(0));
+            if !self.w.col_as_slice(0).iter().all(|v| v.finite()) {
                 return Err(Error::Numerical(
                     "Krylov: the shift-invert operator produced non-finite values".into(),
                 ));
@@ -94,7 +87,7 @@ impl KrylovBasis {
             let before = col_norm(self.w.col_as_slice(0));
             // h_{0..=j, j} = V_{0..=j}ᴴ w over two Gram–Schmidt passes.
             for i in 0..=j {
-                self.h[(i, j)] = c64::new(0.0, 0.0);
+                self.h[(i, j)] = T::ZERO;
             }
             for _pass in 0..2 {
                 let vj = self.v.as_ref().subcols(0, j + 1);
@@ -115,14 +108,14 @@ impl KrylovBasis {
             let beta = col_norm(self.w.col_as_slice(0));
             if beta <= 1e-13 * before || beta == 0.0 {
                 // Invariant subspace: continue from a fresh vector orthogonal to the basis.
-                self.h[(j + 1, j)] = c64::new(0.0, 0.0);
+                self.h[(j + 1, j)] = T::ZERO;
                 self.k = j + 1;
                 if !self.fresh_residual() {
                     return Ok(());
                 }
                 continue;
             }
-            self.h[(j + 1, j)] = c64::new(beta, 0.0);
+            self.h[(j + 1, j)] = T::from_f64(beta);
             let inv = 1.0 / beta;
             for i in 0..n {
                 self.v[(i, j + 1)] = self.w[(i, 0)] * inv;
@@ -139,10 +132,10 @@ impl KrylovBasis {
         if k >= n {
             return false;
         }
-        let one = c64::new(1.0, 0.0);
+        let one = T::ONE;
         for _attempt in 0..3 {
             for i in 0..n {
-                self.w[(i, 0)] = c64::new(self.rng.next(), 0.0);
+                self.w[(i, 0)] = T::from_f64(self.rng.next());
             }
             let before = col_norm(self.w.col_as_slice(0));
             for _pass in 0..2 {
@@ -161,10 +154,10 @@ impl KrylovBasis {
             let after = col_norm(self.w.col_as_slice(0));
             if after > 1e-6 * before {
                 for i in 0..n {
-                    self.v[(i, k)] = self.w[(i, 0)] / after;
+                    self.v[(i, k)] = self.w[(i, 0)].div_real(after);
                 }
                 for c in 0..k.min(self.h.ncols()) {
-                    self.h[(k, c)] = c64::new(0.0, 0.0);
+                    self.h[(k, c)] = T::ZERO;
                 }
                 return true;
             }
@@ -175,12 +168,7 @@ impl KrylovBasis {
     /// Ritz pairs of the current basis (size k).
     pub(crate) fn ritz(&self) -> Result<Ritz> {
         let k = self.k;
-        let hk = self.h.as_ref().submatrix(0, 0, k, k).to_owned();
-        let evd = hk.eigen().map_err(|e| {
-            Error::Numerical(format!("Krylov: projected eigenproblem failed: {e:?}"))
-        })?;
-        let theta: Vec<c64> = evd.S().column_vector().iter().copied().collect();
-        let mut y = evd.U().to_owned();
+        let (theta, mut y) = T::eigen(self.h.as_ref().submatrix(0, 0, k, k))?;
         // Residual coupling: row k of H (the b row after a restart, β e_kᵀ after Arnoldi).
         let mut residual = Vec::with_capacity(k);
         for c in 0..k {
@@ -189,7 +177,7 @@ impl KrylovBasis {
             y.col_as_slice_mut(c).iter_mut().for_each(|v| *v *= s);
             let mut r = c64::new(0.0, 0.0);
             for i in 0..k {
-                r += self.h[(k, i)] * y[(i, c)];
+                r += self.h[(k, i)].to_c64() * y[(i, c)];
             }
             residual.push(r.norm());
         }
@@ -205,14 +193,16 @@ impl KrylovBasis {
     /// nearly defective cluster): the decomposition would no longer hold.
     pub(crate) fn restart(&mut self, ritz: &Ritz, keep: &[usize], lock_all: bool) -> Result<usize> {
         let (n, k) = (self.v.nrows(), self.k);
-        // Orthonormalize the kept Ritz vectors in order (modified Gram–Schmidt, twice).
-        let mut q: Vec<Vec<c64>> = Vec::with_capacity(keep.len());
-        for &c in keep {
-            let mut u: Vec<c64> = ritz.y.col_as_slice(c).to_vec();
+        // Orthonormalize the kept Ritz vectors in order (modified Gram–Schmidt, twice); in
+        // real arithmetic a complex Ritz vector contributes Re y and Im y, and its conjugate
+        // nothing more.
+        let cand = T::span_of(&ritz.theta, &ritz.y, keep);
+        let mut q: Vec<Vec<T>> = Vec::with_capacity(cand.len());
+        for mut u in cand {
             let n0 = col_norm(&u);
             for _ in 0..2 {
                 for qi in &q {
-                    let d: c64 = qi.iter().zip(&u).map(|(a, b)| a.conj() * b).sum();
+                    let d = T::dot(qi, &u);
                     for (ui, &a) in u.iter_mut().zip(qi) {
                         *ui -= d * a;
                     }
@@ -220,7 +210,7 @@ impl KrylovBasis {
             }
             let nu = col_norm(&u);
             if nu > 1e-8 * n0 {
-                u.iter_mut().for_each(|v| *v /= nu);
+                u.iter_mut().for_each(|v| *v = v.div_real(nu));
                 q.push(u);
             }
         }
@@ -238,8 +228,8 @@ impl KrylovBasis {
                 defect / hnorm
             )));
         }
-        let b: Vec<c64> = (0..p)
-            .map(|j| (0..k).map(|i| self.h[(k, i)] * qm[(i, j)]).sum())
+        let b: Vec<T> = (0..p)
+            .map(|j| (0..k).fold(T::ZERO, |acc, i| acc + self.h[(k, i)] * qm[(i, j)]))
             .collect();
         let vq = self.v.as_ref().subcols(0, k) * &qm;
         for j in 0..p {
@@ -250,12 +240,12 @@ impl KrylovBasis {
         for i in 0..n {
             self.v[(i, p)] = self.v[(i, k)];
         }
-        self.h.fill(c64::new(0.0, 0.0));
+        self.h.fill(T::ZERO);
         for j in 0..p {
             for i in 0..p {
                 self.h[(i, j)] = r[(i, j)];
             }
-            self.h[(p, j)] = if lock_all { c64::new(0.0, 0.0) } else { b[j] };
+            self.h[(p, j)] = if lock_all { T::ZERO } else { b[j] };
         }
         self.k = p;
         Ok(p)
@@ -269,19 +259,21 @@ impl KrylovBasis {
                 continue;
             }
             for (o, &v) in out.iter_mut().zip(self.v.col_as_slice(c)) {
-                *o += yc * v;
+                *o += yc * v.to_c64();
             }
         }
     }
 }
 
-fn col_norm(x: &[c64]) -> f64 {
-    x.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt()
+fn col_norm<T: KrylovScalar>(x: &[T]) -> f64 {
+    x.iter().map(|v| v.abs2()).sum::<f64>().sqrt()
 }
 
-fn normalize_col(v: &mut Mat<c64>, j: usize) {
+fn normalize_col<T: KrylovScalar>(v: &mut Mat<T>, j: usize) {
     let s = col_norm(v.col_as_slice(j));
     if s > 0.0 {
-        v.col_as_slice_mut(j).iter_mut().for_each(|x| *x /= s);
+        v.col_as_slice_mut(j)
+            .iter_mut()
+            .for_each(|x| *x = x.div_real(s));
     }
 }

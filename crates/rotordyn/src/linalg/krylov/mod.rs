@@ -12,6 +12,7 @@
 
 mod basis;
 mod operator;
+mod scalar;
 #[cfg(test)]
 mod tests;
 
@@ -19,6 +20,7 @@ use faer::{c64, Mat};
 
 use self::basis::KrylovBasis;
 use self::operator::ShiftInvert;
+use self::scalar::KrylovScalar;
 use super::eig::QuadraticEigen;
 use super::reduced::{BandSystem, Work, OSCILLATING_FRACTION, REFINE_TOLERANCE, RIGID_FRACTION};
 use crate::error::{Error, Result};
@@ -48,6 +50,10 @@ pub struct KrylovOptions {
     pub max_restarts: usize,
     /// Basis size (None: from `n_wanted`).
     pub max_dim: Option<usize>,
+    /// Centre σ of the wanted disk (None: 0, or just below 0 when K is singular).
+    pub shift: Option<c64>,
+    /// Complex arithmetic even for a real shift (a real shift otherwise runs in `f64`).
+    pub complex: bool,
 }
 
 impl KrylovOptions {
@@ -57,6 +63,8 @@ impl KrylovOptions {
             n_wanted,
             max_restarts: 80,
             max_dim: None,
+            shift: None,
+            complex: false,
         }
     }
 }
@@ -90,34 +98,72 @@ pub struct KrylovEigen {
 /// Errors ([`Error::Numerical`]) when T(σ) cannot be factored at any trial shift, the
 /// iteration does not converge within `max_restarts`, or a pair fails its residual check:
 /// the caller then uses the dense solver.
+///
+/// A real shift (the default) runs the Arnoldi process in real arithmetic, as the operator
+/// is then real; complex pairs come from the complex eigenvectors of the real projected
+/// matrix, and a restart keeps the real and imaginary parts of the wanted ones.
 pub fn lowest_quadratic_krylov(sys: &BandSystem, opts: &KrylovOptions) -> Result<KrylovEigen> {
+    let real = !opts.complex && opts.shift.is_none_or(|s| s.im == 0.0);
+    if real {
+        // Rounding differs between the two arithmetics; on the rare spectra where the real
+        // basis fails a check (e.g. Ritz values near the precision limit of a basis
+        // dominated by rigid-body θ), the complex one is tried before the caller's dense
+        // fallback.
+        solve::<f64>(sys, opts).or_else(|_| solve::<c64>(sys, opts))
+    } else {
+        solve::<c64>(sys, opts)
+    }
+}
+
+/// The operator at the wanted shift, its velocity scale set.
+fn initial_operator<T: KrylovScalar>(
+    sys: &BandSystem,
+    shift: Option<c64>,
+) -> Result<ShiftInvert<'_, T>> {
+    let scale_hi = sys.frequency_scale();
+    let rigid_tol = RIGID_FRACTION * scale_hi;
+    let real = |x: f64| T::from_f64(x);
+    let mut op = match shift {
+        Some(s) => {
+            let s = T::from_shift(s).ok_or_else(|| {
+                Error::Argument("Krylov: a complex shift needs complex arithmetic".into())
+            })?;
+            ShiftInvert::new(sys, s, 1.0)?
+        }
+        // σ = 0 orders the eigenvalues by |λ|; a singular K (rigid-body modes) moves it off.
+        None => match ShiftInvert::new(sys, real(0.0), 1.0) {
+            Ok(op) => op,
+            Err(_) => ShiftInvert::new(sys, real(-rigid_tol), 1.0)?,
+        },
+    };
+    let mut vscale = velocity_scale(&mut op);
+    if shift.is_none() && op.sigma() == real(0.0) && vscale < rigid_tol {
+        // K is singular to working precision (rigid-body modes): at σ = 0 their θ would
+        // dwarf the flexible ones beyond the precision of the basis. At σ = −RIGID_FRACTION·s
+        // they stay within a modest factor of the lowest flexible modes.
+        op.refactor(real(-rigid_tol))?;
+        vscale = velocity_scale(&mut op);
+    }
+    op.set_scale(vscale.max(rigid_tol).max(1e-3 * scale_hi));
+    Ok(op)
+}
+
+/// [`lowest_quadratic_krylov`] in the arithmetic `T`.
+fn solve<T: KrylovScalar>(sys: &BandSystem, opts: &KrylovOptions) -> Result<KrylovEigen> {
     let n = sys.m.n;
     let n_state = 2 * n;
     let scale_hi = sys.frequency_scale();
     let rigid_tol = RIGID_FRACTION * scale_hi;
     let osc_tol = OSCILLATING_FRACTION * scale_hi;
-    // σ = 0 orders the eigenvalues by |λ|; a singular K (rigid-body modes) moves it just off.
-    let mut op = match ShiftInvert::new(sys, c64::new(0.0, 0.0), 1.0) {
-        Ok(op) => op,
-        Err(_) => ShiftInvert::new(sys, c64::new(-rigid_tol, 0.0), 1.0)?,
-    };
-    let mut vscale = velocity_scale(&mut op);
-    if op.sigma() == c64::new(0.0, 0.0) && vscale < rigid_tol {
-        // K is singular to working precision (rigid-body modes): at σ = 0 their θ would
-        // dwarf the flexible ones beyond the precision of the basis. At σ = −RIGID_FRACTION·s
-        // they stay within a modest factor of the lowest flexible modes.
-        op.refactor(c64::new(-rigid_tol, 0.0))?;
-        vscale = velocity_scale(&mut op);
-    }
-    op.set_scale(vscale.max(rigid_tol).max(1e-3 * scale_hi));
-    let sigma = op.sigma();
+    let mut op = initial_operator::<T>(sys, opts.shift)?;
+    let sigma = op.sigma().to_c64();
 
     let target = 2 * opts.n_wanted + 4;
     let m = opts
         .max_dim
         .unwrap_or((2 * target + 12).max(24))
         .min(n_state);
-    let mut basis = KrylovBasis::new(n_state, m, 0x5eed_0f_7a11);
+    let mut basis = KrylovBasis::<T>::new(n_state, m, 0x5eed_0f_7a11);
     basis.start_random();
     // Radius of the wanted disk at the last check with a fresh vector.
     let mut checked_radius: Option<f64> = None;
@@ -210,16 +256,16 @@ pub fn lowest_quadratic_krylov(sys: &BandSystem, opts: &KrylovOptions) -> Result
 }
 
 /// Estimate of the smallest |λ − σ| from three power steps of S (operator counts reset).
-fn velocity_scale(op: &mut ShiftInvert) -> f64 {
+fn velocity_scale<T: KrylovScalar>(op: &mut ShiftInvert<T>) -> f64 {
     let n = op.dim();
     let mut rng = basis::Lcg(0x0ddba11);
-    let mut z: Vec<c64> = (0..n).map(|_| c64::new(rng.next(), 0.0)).collect();
-    let mut w = vec![c64::new(0.0, 0.0); n];
+    let mut z: Vec<T> = (0..n).map(|_| T::from_f64(rng.next())).collect();
+    let mut w = vec![T::ZERO; n];
     let mut theta = 0.0;
     for _ in 0..3 {
-        let nz = z.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+        let nz = z.iter().map(|v| v.abs2()).sum::<f64>().sqrt();
         op.apply(&z, &mut w);
-        let nw = w.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+        let nw = w.iter().map(|v| v.abs2()).sum::<f64>().sqrt();
         if !(nw.is_finite() && nw > 0.0) {
             return 0.0;
         }
@@ -232,9 +278,9 @@ fn velocity_scale(op: &mut ShiftInvert) -> f64 {
 
 /// Extracts, checks and sorts the converged pairs `chosen` of the basis.
 #[allow(clippy::too_many_arguments)]
-fn finish(
+fn finish<T: KrylovScalar>(
     sys: &BandSystem,
-    basis: &KrylovBasis,
+    basis: &KrylovBasis<T>,
     ritz: &basis::Ritz,
     chosen: &[usize],
     sigma: c64,
@@ -286,8 +332,14 @@ fn finish(
         let (l2, x2, r2) = sys.refine(l1, &x, 0, &mut work);
         // The Ritz value θ may be off by cond(θ)·residual (the state matrix is far from
         // normal in the Euclidean inner product), but the Ritz vector is accurate and its
-        // Rayleigh functional l1 is accurate to its square: polishing must stay at l1.
-        if r2 >= REFINE_TOLERANCE || (l2 - l1).norm() > 1e-6 * l1.norm() {
+        // Rayleigh functional l1 is accurate to its square: polishing must stay at l1, or
+        // near it with the same vector (a Ritz vector that mixes in a little of a close
+        // neighbour has its Rayleigh value between the two; two vectors polished onto one
+        // pair are caught below).
+        let same: c64 = x.iter().zip(&x2).map(|(p, q)| p.conj() * q).sum();
+        let near = (l2 - l1).norm() <= 1e-6 * l1.norm()
+            || (same.norm() >= 0.99 && (l2 - l1).norm() <= 1e-4 * l1.norm());
+        if r2 >= REFINE_TOLERANCE || !near {
             return Err(Error::Numerical(format!(
                 "Krylov: pair {l0} failed its residual check ({r2:.1e} after polishing to {l2}; Rayleigh {l1} residual {res:.1e})"
             )));

@@ -1,8 +1,7 @@
 //! The shift-invert operator (A − σI)⁻¹ of the first-order form of λ²M + λD + K, applied
 //! through one banded complex LU of T(σ) = σ²M + σD + K.
 
-use faer::c64;
-
+use super::scalar::KrylovScalar;
 use crate::error::Result;
 use crate::linalg::band::{BandLu, BandMatrix};
 use crate::linalg::reduced::BandSystem;
@@ -12,27 +11,28 @@ use crate::linalg::reduced::BandSystem;
 /// (A − σI)[x; v] = [a; b] ⇔ T(σ) x = −M(b + σa) − D a, v = a + σx, so one application is
 /// one banded solve and two banded products; M is never inverted. The velocity part is
 /// divided by `s` (an estimate of the wanted |λ|) so that both halves of z have comparable
-/// size and the Euclidean inner product of the Arnoldi basis weighs them alike.
-pub(crate) struct ShiftInvert<'a> {
+/// size and the Euclidean inner product of the Arnoldi basis weighs them alike. For a real
+/// σ the operator is real and `T = f64` applies it in real arithmetic.
+pub(crate) struct ShiftInvert<'a, T: KrylovScalar> {
     sys: &'a BandSystem,
-    sigma: c64,
+    sigma: T,
     scale: f64,
-    lu: BandLu<c64>,
-    t: BandMatrix<c64>,
-    tmp: Vec<c64>,
-    tmp2: Vec<c64>,
+    lu: BandLu<T>,
+    t: BandMatrix<T>,
+    tmp: Vec<T>,
+    tmp2: Vec<T>,
     /// Number of applications so far.
     pub(crate) applications: usize,
 }
 
-impl<'a> ShiftInvert<'a> {
+impl<'a, T: KrylovScalar> ShiftInvert<'a, T> {
     /// Factors T(σ); `Err` when it is singular to working precision.
-    pub(crate) fn new(sys: &'a BandSystem, sigma: c64, scale: f64) -> Result<ShiftInvert<'a>> {
+    pub(crate) fn new(sys: &'a BandSystem, sigma: T, scale: f64) -> Result<ShiftInvert<'a, T>> {
         let n = sys.m.n;
         let mut t = BandMatrix::zeros(n, sys.m.kl, sys.m.ku);
         let s2 = sigma * sigma;
         for (i, ti) in t.data.iter_mut().enumerate() {
-            *ti = s2 * sys.m.data[i] + sigma * sys.d.data[i] + sys.k.data[i];
+            *ti = s2 * sys.m.data[i] + sigma * sys.d.data[i] + T::from_f64(sys.k.data[i]);
         }
         let lu = t.lu()?;
         Ok(ShiftInvert {
@@ -41,14 +41,14 @@ impl<'a> ShiftInvert<'a> {
             scale,
             lu,
             t,
-            tmp: vec![c64::new(0.0, 0.0); n],
-            tmp2: vec![c64::new(0.0, 0.0); n],
+            tmp: vec![T::ZERO; n],
+            tmp2: vec![T::ZERO; n],
             applications: 0,
         })
     }
 
     /// The shift σ.
-    pub(crate) fn sigma(&self) -> c64 {
+    pub(crate) fn sigma(&self) -> T {
         self.sigma
     }
 
@@ -68,7 +68,7 @@ impl<'a> ShiftInvert<'a> {
     }
 
     /// out = S z; `z` and `out` have length 2n and must not overlap.
-    pub(crate) fn apply(&mut self, z: &[c64], out: &mut [c64]) {
+    pub(crate) fn apply(&mut self, z: &[T], out: &mut [T]) {
         let n = self.sys.m.n;
         let (a, bs) = z.split_at(n);
         let (s, sigma) = (self.scale, self.sigma);
@@ -91,11 +91,11 @@ impl<'a> ShiftInvert<'a> {
     }
 
     /// Keeps the factor storage alive for reuse by a later shift of the same band.
-    pub(crate) fn refactor(&mut self, sigma: c64) -> Result<()> {
+    pub(crate) fn refactor(&mut self, sigma: T) -> Result<()> {
         let s2 = sigma * sigma;
         let sys = self.sys;
         for (i, ti) in self.t.data.iter_mut().enumerate() {
-            *ti = s2 * sys.m.data[i] + sigma * sys.d.data[i] + sys.k.data[i];
+            *ti = s2 * sys.m.data[i] + sigma * sys.d.data[i] + T::from_f64(sys.k.data[i]);
         }
         self.lu.factor(&self.t)?;
         self.sigma = sigma;

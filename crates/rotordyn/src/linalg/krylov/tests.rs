@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::assembly::RotorSystem;
+use crate::linalg::band::BandMatrix;
 use crate::linalg::eig::dense_quadratic_eigen;
 use crate::linalg::reduced::residual;
 use crate::model::{examples, Bearing, BearingKind, Coefficient, Model};
@@ -140,10 +141,13 @@ fn a_widely_spread_spectrum_gives_the_modes_or_an_error() {
         assert!((a - b).norm() < 2e-8 * b.norm(), "{a} vs {b}");
     }
     // The two copies of the double eigenvalue are distinct vectors with small residuals.
+    // Any two independent vectors of the (damped, so not Euclidean-orthogonal) eigenspace
+    // are right; the real and the complex arithmetic pick different ones (overlap 0.92 and
+    // 0.88), so the bound only asks for clearly independent vectors.
     let col = |j: usize| -> Vec<c64> { (0..sys.n()).map(|i| out.eigen.vectors[(i, j)]).collect() };
     let (p, q) = (col(out.n_rigid + 1), col(out.n_rigid + 2));
     let overlap: c64 = p.iter().zip(&q).map(|(a, b)| a.conj() * b).sum();
-    assert!(overlap.norm() < 0.9, "copies parallel: {overlap}");
+    assert!(overlap.norm() < 0.95, "copies parallel: {overlap}");
     for j in out.n_rigid..out.eigen.values.len() {
         assert!(residual(&m, &d, &k, out.eigen.values[j], &col(j)) < 1e-11);
     }
@@ -184,5 +188,91 @@ fn free_torsion_and_axial_blocks_match_dense() {
             // As in `compare`.
             assert!((a - b).norm() < 1e-9 * b.norm(), "{g:?}: {a} vs {b}");
         }
+    }
+}
+
+/// `count` uncoupled damped gyroscopic 2-DOF rotors (x, y of a disk, stiffness k_j, damping
+/// c, gyroscopic coupling ±g): M = I, D = [[c, g], [−g, c]], K = k_j I, banded.
+fn gyroscopic_stack(count: usize, c: f64, g: f64) -> (BandSystem, Vec<c64>) {
+    let n = 2 * count;
+    let (mut m, mut d, mut k) = (
+        BandMatrix::zeros(n, 1, 1),
+        BandMatrix::zeros(n, 1, 1),
+        BandMatrix::zeros(n, 1, 1),
+    );
+    let mut exact = Vec::new();
+    for j in 0..count {
+        let kj = 1e4 * (1.0 + j as f64).powi(2);
+        let (x, y) = (2 * j, 2 * j + 1);
+        for i in [x, y] {
+            m.add(i, i, 1.0);
+            d.add(i, i, c);
+            k.add(i, i, kj);
+        }
+        d.add(x, y, g);
+        d.add(y, x, -g);
+        // On r = x ∓ i y the pencil is λ² + λ(c ± i g) + k_j: its roots with Im λ > 0.
+        for b in [c64::new(c, g), c64::new(c, -g)] {
+            let root = (b * b - 4.0 * kj).sqrt();
+            for l in [(-b + root) / 2.0, (-b - root) / 2.0] {
+                if l.im > 0.0 {
+                    exact.push(l);
+                }
+            }
+        }
+    }
+    exact.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+    (BandSystem::new(m, d, k), exact)
+}
+
+#[test]
+fn real_arnoldi_finds_the_complex_pairs_of_a_damped_gyroscopic_pencil() {
+    // Twenty disks: 80 states, basis 36, so the real path restarts and locks.
+    let (sys, exact) = gyroscopic_stack(20, 3.0, 40.0);
+    let wanted = 8;
+    let mut runs = Vec::new();
+    for complex in [false, true] {
+        let opts = KrylovOptions {
+            complex,
+            ..KrylovOptions::lowest(wanted)
+        };
+        let out = lowest_quadratic_krylov(&sys, &opts).unwrap();
+        assert_eq!(out.n_rigid, 0);
+        assert!(out.eigen.values.len() >= wanted);
+        for (i, (a, b)) in out.eigen.values.iter().zip(&exact).enumerate() {
+            assert!(
+                (a - b).norm() < 1e-10 * b.norm(),
+                "complex {complex}, pair {i}: {a} vs exact {b}"
+            );
+        }
+        for &r in &out.residuals {
+            assert!(r < REFINE_TOLERANCE, "residual {r:.1e}");
+        }
+        runs.push(out.eigen.values);
+    }
+    assert_eq!(runs[0].len(), runs[1].len(), "real and complex paths agree");
+}
+
+#[test]
+fn a_complex_shift_finds_the_pairs_nearest_it() {
+    let (sys, exact) = gyroscopic_stack(12, 3.0, 40.0);
+    let sigma = c64::new(0.0, exact[6].im);
+    let opts = KrylovOptions {
+        shift: Some(sigma),
+        ..KrylovOptions::lowest(3)
+    };
+    let out = lowest_quadratic_krylov(&sys, &opts).unwrap();
+    // The three pairs nearest σ are among those reported, to 1e-10.
+    let mut near = exact.clone();
+    near.sort_by(|a, b| (a - sigma).norm().total_cmp(&(b - sigma).norm()));
+    for b in &near[..3] {
+        assert!(
+            out.eigen
+                .values
+                .iter()
+                .any(|a| (a - b).norm() < 1e-10 * b.norm()),
+            "{b} missing from {:?}",
+            out.eigen.values
+        );
     }
 }
