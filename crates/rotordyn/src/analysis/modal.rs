@@ -310,8 +310,8 @@ pub fn modal_with(
     // the lowest bending modes. Supported groups have no zero eigenvalue, and the groups
     // that do (free spin, free axial motion) hold no bearing stiffness to spoil them.
     let scale = {
-        let md: Vec<f64> = (0..n).map(|i| sys.m0[(i, i)]).collect();
-        let kd: Vec<f64> = (0..n).map(|i| sys.k0[(i, i)]).collect();
+        let md: Vec<f64> = (0..n).map(|i| sys.m0.at(i, i)).collect();
+        let kd: Vec<f64> = (0..n).map(|i| sys.k0.at(i, i)).collect();
         diagonal_frequency_scale(&md, &kd)
     };
     let rigid_tol = 1e-6 * scale;
