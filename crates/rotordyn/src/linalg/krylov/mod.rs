@@ -16,6 +16,8 @@ mod scalar;
 #[cfg(test)]
 mod tests;
 
+use std::cmp::Ordering::{Equal, Less};
+
 use faer::{c64, Mat};
 
 use self::basis::KrylovBasis;
@@ -163,7 +165,7 @@ fn solve<T: KrylovScalar>(sys: &BandSystem, opts: &KrylovOptions) -> Result<Kryl
         .max_dim
         .unwrap_or((2 * target + 12).max(24))
         .min(n_state);
-    let mut basis = KrylovBasis::<T>::new(n_state, m, 0x5eed_0f_7a11);
+    let mut basis = KrylovBasis::<T>::new(n_state, m, 0x005e_ed0f_7a11);
     basis.start_random();
     // Radius of the wanted disk at the last check with a fresh vector.
     let mut checked_radius: Option<f64> = None;
@@ -198,7 +200,11 @@ fn solve<T: KrylovScalar>(sys: &BandSystem, opts: &KrylovOptions) -> Result<Kryl
             } else {
                 ARNOLDI_TOLERANCE
             };
-            if !(ritz.residual[i] <= tol * th) {
+            // Not converged, NaN included.
+            if !matches!(
+                ritz.residual[i].partial_cmp(&(tol * th)),
+                Some(Less | Equal)
+            ) {
                 break;
             }
             prefix += 1;
@@ -315,7 +321,7 @@ fn finish<T: KrylovScalar>(
             // A rigid-body vector satisfies K x ≈ 0 to about √ε (Jordan block); anything
             // worse is a Ritz value lost below the working precision of the spectrum.
             let res = sys.residual(l0, &x, &work);
-            if !(res < RIGID_RESIDUAL) {
+            if res.partial_cmp(&RIGID_RESIDUAL) != Some(Less) {
                 return Err(Error::Numerical(format!(
                     "Krylov: near-zero pair {l0} has residual {res:.1e}"
                 )));
