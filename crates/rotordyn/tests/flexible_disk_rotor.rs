@@ -344,7 +344,11 @@ fn disk_mode_radial_shapes_have_increasing_nodal_circles() {
     use rotordyn::output::disk_plots::{disk_mode_svg, radial_deflection};
     let model = Model::from_toml_str(FAN_DISK_TOML, "fan_disk.toml").unwrap();
     let sys = RotorSystem::assemble(&model).unwrap();
-    let r = modal(&sys, 0.0, &ModalOptions { n_modes: Some(60) }).unwrap();
+    let opts = ModalOptions {
+        n_modes: Some(60),
+        ..Default::default()
+    };
+    let r = modal(&sys, &opts.at(0.0)).unwrap();
     let range = *sys.dofs.flexible.iter().find(|f| f.n == 2).unwrap();
     let mut circles = Vec::new();
     for m in r.flexible().filter(|m| m.nodal_diameters == Some(2)) {
