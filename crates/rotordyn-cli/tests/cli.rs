@@ -246,7 +246,9 @@ fn output_files() {
     ok(&["modal", &native(), "--speed", "4000", "--out", &ds]);
     assert_csv(&d.join("modes.csv"));
     assert_csv(&d.join("mode_shapes.csv"));
-    assert_svg(&d.join("mode_shape_0.svg"));
+    // The file of the first flexible mode carries its number in the table (modes 0 and 1 are
+    // the rigid torsional and axial modes).
+    assert_svg(&d.join("mode_shape_2.svg"));
 
     ok(&["ucs", &native(), "--stiffness", "1e5:1e9:9", "--out", &ds]);
     assert_svg(&d.join("ucs.svg"));

@@ -72,7 +72,10 @@ fn a_manifest_lists_the_files_and_the_model_hash_and_stale_files_go() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(!d.join("mode_shape_5.svg").exists());
-    assert!(d.join("mode_shape_0.svg").exists() && d.join("notes.txt").exists());
+    // Files carry the table's mode numbers: modes 0 and 1 are the rigid torsional and axial
+    // modes (no shape file), so the two flexible modes are files 2 and 3.
+    assert!(d.join("mode_shape_2.svg").exists() && d.join("notes.txt").exists());
+    assert!(!d.join("mode_shape_0.svg").exists());
     let m = manifest(&d);
     assert!(!m["files"]
         .as_array()

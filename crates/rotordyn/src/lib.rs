@@ -9,7 +9,7 @@
 //! use rotordyn::{analysis, assembly::RotorSystem, model::examples};
 //! let model = examples::friswell_5_9_1(6);
 //! let sys = RotorSystem::assemble(&model).unwrap();
-//! let modes = analysis::modal(&sys, 0.0, &Default::default()).unwrap();
+//! let modes = analysis::modal(&sys, &Default::default()).unwrap(); // at standstill
 //! let first = modes.flexible().next().unwrap();
 //! assert!((first.natural_frequency_rad_s - 86.66).abs() < 0.01);
 //! ```
