@@ -7,26 +7,8 @@ use rotordyn::analysis::hb::{
 use rotordyn::elements::cubic_spring::{CubicLaw, CubicSpring, CubicSpringParams};
 
 /// NLvib's Duffing example: μ q̈ + c q̇ + κ q + γ q³ = P cos Ωt.
-const MU: f64 = 1.0;
-const C: f64 = 0.05;
-const KAPPA: f64 = 1.0;
-const GAMMA: f64 = 0.1;
-const P: f64 = 0.18;
-
-fn duffing() -> DenseSystem {
-    DenseSystem::oscillator(MU, C, KAPPA)
-        .with_element(Box::new(CubicSpring::new(
-            "cubic",
-            CubicLaw::Axis,
-            &[0],
-            CubicSpringParams {
-                k1: 0.0,
-                k2: 0.0,
-                k3: GAMMA,
-            },
-        )))
-        .with_force(0, P, 1.0, 0.0, 0)
-}
+mod duffing;
+use duffing::{duffing, C, GAMMA, KAPPA, MU, P};
 
 /// Amplitude of harmonic k of coordinate j.
 fn amp(b: &Branch, i: usize, j: usize, k: usize) -> f64 {

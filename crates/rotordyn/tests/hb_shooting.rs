@@ -4,29 +4,10 @@
 //! matrix found by integrating the variational equations with a fixed-step RK4 written here
 //! (independent of rotordyn's integrators and of its harmonic balance).
 
-use rotordyn::analysis::hb::{self, ContinuationOptions, DenseSystem, HbOptions};
-use rotordyn::elements::cubic_spring::{CubicLaw, CubicSpring, CubicSpringParams};
+use rotordyn::analysis::hb::{self, ContinuationOptions, HbOptions};
 
-const MU: f64 = 1.0;
-const C: f64 = 0.05;
-const KAPPA: f64 = 1.0;
-const GAMMA: f64 = 0.1;
-const P: f64 = 0.18;
-
-fn duffing() -> DenseSystem {
-    DenseSystem::oscillator(MU, C, KAPPA)
-        .with_element(Box::new(CubicSpring::new(
-            "cubic",
-            CubicLaw::Axis,
-            &[0],
-            CubicSpringParams {
-                k1: 0.0,
-                k2: 0.0,
-                k3: GAMMA,
-            },
-        )))
-        .with_force(0, P, 1.0, 0.0, 0)
-}
+mod duffing;
+use duffing::{duffing, C, GAMMA, KAPPA, MU, P};
 
 /// State [q, v, Φ00, Φ01, Φ10, Φ11]: the ODE and its variational equation Φ' = A(t) Φ.
 fn rhs(t: f64, w: f64, s: &[f64; 6]) -> [f64; 6] {

@@ -115,7 +115,13 @@ pub fn critical_speed(geo: &DiskGeometry, n: usize) -> Result<Option<f64>> {
         k2: Mat::from_fn(f.block_len, f.block_len, |i, j| -f.k2[(i, j)]),
     };
     let (_, sub) = clamped(&single, fields.per_node());
-    let e = undamped_symmetric_eigen(&sub(&single.k0), &sub(&single.k2)).ok_or_else(|| {
+    zero_frequency_speed(&sub(&single.k0), &sub(&single.k2))
+}
+
+/// The lowest speed Ω where K₀ − Ω² K₂⁻ (K₂⁻ = −K₂ of the fixed-frame block) turns singular:
+/// 1/√μ_max of the pencil (K₀, K₂⁻), or None when no speed does.
+fn zero_frequency_speed(k0: &Mat<f64>, k2_neg: &Mat<f64>) -> Result<Option<f64>> {
+    let e = undamped_symmetric_eigen(k0, k2_neg).ok_or_else(|| {
         Error::Numerical("disk critical speed: elastic stiffness not positive definite".into())
     })?;
     // Values ±i√μ for μ > 0 (a speed exists), real for μ < 0.
@@ -158,16 +164,7 @@ pub fn system_disk_critical_speeds(
         let idx: Vec<usize> = (r.start..r.start + half).collect();
         let k0 = Mat::from_fn(half, half, |i, j| sys.k0.at(idx[i], idx[j]));
         let k2 = Mat::from_fn(half, half, |i, j| -sys.k2.at(idx[i], idx[j]));
-        let e = undamped_symmetric_eigen(&k0, &k2).ok_or_else(|| {
-            Error::Numerical("disk critical speed: elastic stiffness not positive definite".into())
-        })?;
-        let mu_max = e
-            .values
-            .iter()
-            .filter(|v| v.im > 0.0)
-            .map(|v| v.im * v.im)
-            .fold(0.0, f64::max);
-        if mu_max > 0.0 {
+        if let Some(speed_rad_s) = zero_frequency_speed(&k0, &k2)? {
             out.push(DiskCriticalSpeed {
                 disk: sys
                     .dofs
@@ -176,7 +173,7 @@ pub fn system_disk_critical_speeds(
                     .cloned()
                     .unwrap_or_else(|| format!("flexible disk {}", r.disk)),
                 nodal_diameters: r.n,
-                speed_rad_s: 1.0 / mu_max.sqrt(),
+                speed_rad_s,
             });
         }
     }
