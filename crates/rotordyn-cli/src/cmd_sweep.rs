@@ -48,7 +48,7 @@ pub struct SweepArgs {
     /// Speeds per chunk: warm start within a chunk, chunks in parallel (0: one chunk).
     #[arg(long, default_value_t = 8)]
     chunk: usize,
-    /// Integrator: auto (hht for bladed models, dopri otherwise), dopri or hht.
+    /// Integrator: auto (hht for bladed models and flexible disks, dopri otherwise), dopri or hht.
     #[arg(long, default_value = "auto")]
     method: String,
     /// Relative tolerance of the step control.
@@ -90,14 +90,14 @@ fn shard(text: &str) -> Result<(usize, usize)> {
     }
 }
 
-fn method(name: &str, rtol: f64, atol: f64, bladed: bool) -> Result<Method> {
+fn method(name: &str, rtol: f64, atol: f64, stiff: bool) -> Result<Method> {
     for (n, v) in [("--rtol", rtol), ("--atol", atol)] {
         if !(v.is_finite() && v > 0.0 && v < 1.0) {
             bail!("{n} {v}: must be a number in (0, 1)");
         }
     }
     let name = match name.to_ascii_lowercase().as_str() {
-        "auto" if bladed => "hht".to_string(),
+        "auto" if stiff => "hht".to_string(),
         "auto" => "dopri".to_string(),
         other => other.to_string(),
     };
@@ -139,7 +139,12 @@ pub fn run(a: &SweepArgs) -> Result<()> {
     let opts = SweepOptions {
         speeds,
         directions: directions(&a.direction)?,
-        method: method(&a.method, a.rtol, a.atol, rotor.is_bladed())?,
+        method: method(
+            &a.method,
+            a.rtol,
+            a.atol,
+            crate::cmd_transient::stiff_modes(&rotor),
+        )?,
         discard_revs: a.discard_revs,
         revs: a.revs,
         samples_per_rev: a.samples_per_rev,

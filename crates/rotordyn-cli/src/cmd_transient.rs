@@ -34,7 +34,7 @@ pub struct TransientArgs {
     revs: Option<f64>,
     /// Integrator: dopri (adaptive explicit Dormand–Prince 5(4)), hht (implicit HHT-α),
     /// sdirk (implicit L-stable 4th-order ESDIRK), or auto: hht for bladed and lumped models
-    /// (stiff blade modes), dopri otherwise.
+    /// and rotors with flexible disks (stiff blade and disk ring modes), dopri otherwise.
     #[arg(long, default_value = "auto")]
     method: String,
     /// Relative tolerance of the step-size control.
@@ -236,7 +236,13 @@ fn absolute_tolerance(a: &TransientArgs, rotor: &Rotor) -> Result<(f64, String)>
     })
 }
 
-fn method(a: &TransientArgs, duration: f64, bladed: bool, atol: f64) -> Result<Method> {
+/// The rotor has stiff modes an explicit integrator would have to resolve (blades, the
+/// ring modes of flexible disks): `--method auto` then takes HHT-α.
+pub fn stiff_modes(rotor: &rotordyn::assembly::Rotor) -> bool {
+    rotor.is_bladed() || !rotor.model().flexible_disks.is_empty()
+}
+
+fn method(a: &TransientArgs, duration: f64, stiff: bool, atol: f64) -> Result<Method> {
     for (name, v) in [("--rtol", a.rtol), ("--atol", atol)] {
         if !(v.is_finite() && v > 0.0) {
             bail!("{name} {v}: must be a finite number > 0");
@@ -249,7 +255,7 @@ fn method(a: &TransientArgs, duration: f64, bladed: bool, atol: f64) -> Result<M
         (None, None) => None,
     };
     let name = match a.method.to_ascii_lowercase().as_str() {
-        "auto" if bladed => "hht".to_string(),
+        "auto" if stiff => "hht".to_string(),
         "auto" => "dopri".to_string(),
         other => other.to_string(),
     };
@@ -353,7 +359,7 @@ pub fn run(a: &TransientArgs) -> Result<()> {
     }
     let rotor = load_rotor(a)?;
     let (atol, atol_from) = absolute_tolerance(a, &rotor)?;
-    let method = method(a, duration, rotor.is_bladed(), atol)?;
+    let method = method(a, duration, stiff_modes(&rotor), atol)?;
     let unbalances = a
         .unbalances
         .iter()

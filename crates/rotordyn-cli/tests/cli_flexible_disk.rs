@@ -123,3 +123,22 @@ fn modal_and_campbell_label_disk_modes_with_their_nodal_diameters() {
         "the Campbell table does not list the disk critical speeds by disk name:\n{c}"
     );
 }
+
+#[test]
+fn transient_of_a_flexible_disk_rotor_takes_an_implicit_integrator_by_default() {
+    // The disk's in-plane ring modes (tens of kHz) would hold DOPRI5 to tiny steps: 200
+    // revolutions of this rotor did not finish in 10 minutes with it.
+    let m = fan("auto");
+    let t = json(&[
+        "transient",
+        &m,
+        "--speed",
+        "3000",
+        "--revs",
+        "5",
+        "--unbalance",
+        "4:1e-4:0",
+        "--json",
+    ]);
+    assert_eq!(t["method"], "hht-alpha", "{}", t["method"]);
+}
