@@ -121,13 +121,8 @@ impl BlockBands {
     pub fn at(&self, sys: &RotorSystem, speed: f64) -> Option<BandSystem> {
         let [m0, c0, g, k0, k2] = &self.parts;
         let (mut m, mut d, mut k) = (m0.clone(), c0.clone(), k0.clone());
-        for (di, gi) in d.data.iter_mut().zip(&g.data) {
-            *di += speed * gi;
-        }
-        let s2 = speed * speed;
-        for (ki, k2i) in k.data.iter_mut().zip(&k2.data) {
-            *ki += s2 * k2i;
-        }
+        d.add_scaled(speed, g);
+        k.add_scaled(speed * speed, k2);
         let mut inside = true;
         sys.for_each_bearing_entry(speed, |kind, i, j, v| {
             let (i, j) = (self.local[i], self.local[j]);

@@ -141,6 +141,17 @@ impl DofMap {
         None
     }
 
+    /// The flexible-disk harmonic with the largest Σ `energy(i)` over its DOFs i, if any has
+    /// a positive one.
+    pub fn dominant_flexible(&self, energy: impl Fn(usize) -> f64) -> Option<&FlexibleRange> {
+        self.flexible
+            .iter()
+            .map(|r| (r, (r.start..r.start + r.len).map(&energy).sum::<f64>()))
+            .filter(|(_, e)| *e > 0.0)
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(r, _)| r)
+    }
+
     /// The flexible-disk harmonic a global DOF belongs to, if any.
     pub fn flexible_of(&self, global: usize) -> Option<&FlexibleRange> {
         self.flexible

@@ -103,6 +103,19 @@ pub struct BandMatrix<T> {
     pub data: Vec<T>,
 }
 
+impl BandMatrix<f64> {
+    /// self += s · b, both in the same band layout.
+    pub fn add_scaled(&mut self, s: f64, b: &BandMatrix<f64>) {
+        assert!(
+            (self.n, self.kl, self.ku) == (b.n, b.kl, b.ku),
+            "band layouts differ"
+        );
+        for (x, y) in self.data.iter_mut().zip(&b.data) {
+            *x += s * y;
+        }
+    }
+}
+
 impl<T: BandScalar> BandMatrix<T> {
     /// The zero matrix of order `n` with the given bandwidths.
     pub fn zeros(n: usize, kl: usize, ku: usize) -> Self {

@@ -5,27 +5,12 @@ use faer::c64;
 
 use super::svg::{palette, Chart, Marker, Series, Stroke, Style};
 use crate::assembly::{Dof, DofMap, FlexibleRange};
-use crate::elements::flexible_disk::{block_matrices, rigid_field, Prestress};
+use crate::elements::flexible_disk::rigid_field;
 use crate::model::flexible_disk::FlexibleDisk;
 use crate::model::Model;
 
 /// Field index of the out-of-plane deflection W in a disk harmonic block.
 const W: usize = 0;
-
-/// The disk harmonic holding most of `shape` (by Σ|q|² over its DOFs), if any.
-fn dominant_range<'a>(shape: &[c64], dofs: &'a DofMap) -> Option<&'a FlexibleRange> {
-    dofs.flexible
-        .iter()
-        .map(|r| {
-            let e: f64 = (r.start..r.start + r.len)
-                .map(|i| shape.get(i).map_or(0.0, |v| v.norm_sqr()))
-                .sum();
-            (r, e)
-        })
-        .filter(|(_, e)| *e > 0.0)
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(r, _)| r)
-}
 
 /// Out-of-plane deflection W(r) of one disk harmonic in `shape`: per block (cos, and sin for
 /// n ≥ 1), the values at the radial nodes from the bore (moved by the shaft node's rigid
@@ -40,7 +25,7 @@ pub fn radial_deflection(
     let fields = FlexibleDisk::fields(range.n);
     let per = fields.per_node();
     let blocks = if range.n == 0 { 1 } else { 2 };
-    let nodes = block_matrices(&disk.geometry, fields, &Prestress::zero(&disk.geometry)).nodes;
+    let nodes = disk.geometry.mesh().nodes();
     let inner = range.len / (blocks * per);
     if inner + 1 != nodes.len() {
         return None;
@@ -67,7 +52,7 @@ pub fn radial_deflection(
 /// deflection real, and the travelling-wave envelope √(|W_c|² + |W_s|²), normalised to the
 /// largest envelope value.
 pub fn disk_mode_svg(title: &str, shape: &[c64], dofs: &DofMap, model: &Model) -> Option<String> {
-    let range = dominant_range(shape, dofs)?;
+    let range = dofs.dominant_flexible(|i| shape.get(i).map_or(0.0, |v| v.norm_sqr()))?;
     let (r, blocks) = radial_deflection(shape, dofs, model, range)?;
     let big = blocks
         .iter()

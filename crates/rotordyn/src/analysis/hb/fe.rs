@@ -277,13 +277,9 @@ impl HbSystem for FeHb {
             )));
         }
         let (mut m, mut c, mut k) = (self.m0.clone(), self.c0.clone(), self.k0.clone());
-        for (ci, gi) in c.data.iter_mut().zip(&self.g.data) {
-            *ci += speed * gi;
-        }
+        c.add_scaled(speed, &self.g);
         if let Some(k2) = &self.k2 {
-            for (ki, k2i) in k.data.iter_mut().zip(&k2.data) {
-                *ki += speed * speed * k2i;
-            }
+            k.add_scaled(speed * speed, k2);
         }
         for s in &self.bearings {
             let bc = BearingCoefficients::of(&s.bearing, speed);

@@ -29,16 +29,8 @@ fn disk_harmonic(shape: &[c64], dofs: &DofMap, mdiag: &[f64], disk_fraction: f64
     if disk_fraction < 0.1 {
         return None;
     }
-    dofs.flexible
-        .iter()
-        .map(|r| {
-            let e: f64 = (r.start..r.start + r.len)
-                .map(|i| mdiag[i] * shape[i].norm_sqr())
-                .sum();
-            (r.n, e)
-        })
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(n, _)| n)
+    dofs.dominant_flexible(|i| mdiag[i] * shape[i].norm_sqr())
+        .map(|r| r.n)
 }
 
 /// Travelling direction of a disk wave: the cos and sin blocks' deflections W of harmonic

@@ -27,7 +27,8 @@ pub struct DynamicStiffness<'a> {
     c0: Vec<f64>,
     k0: Vec<f64>,
     g: Vec<f64>,
-    k2: Vec<f64>,
+    /// Stiffness per Ω² (flexible disks), if any.
+    k2: Option<Vec<f64>>,
     bearings: Vec<Stamped<'a>>,
 }
 
@@ -95,10 +96,10 @@ impl<'a> DynamicStiffness<'a> {
             }
         };
         let (m0, c0, k0, g) = (sub(&sys.m0), sub(&sys.c0), sub(&sys.k0), sub(&sys.g));
-        let k2 = sub(&sys.k2);
+        let k2 = sys.has_spin_stiffness().then(|| sub(&sys.k2));
         let mut bearings = Vec::new();
         let (mut kl, mut ku) = (0usize, 0usize);
-        for m in [&m0, &c0, &k0, &g, &k2] {
+        for m in [&m0, &c0, &k0, &g].into_iter().chain(k2.as_ref()) {
             let (l, u) = bandwidths(m);
             kl = kl.max(l);
             ku = ku.max(u);
@@ -142,7 +143,7 @@ impl<'a> DynamicStiffness<'a> {
             c0: band(&c0)?,
             k0: band(&k0)?,
             g: band(&g)?,
-            k2: band(&k2)?,
+            k2: k2.as_ref().map(band).transpose()?,
             bearings,
         })
     }
@@ -169,12 +170,17 @@ impl<'a> DynamicStiffness<'a> {
         }
         let w2 = omega * omega;
         let wo = omega * rotor_speed;
-        let s2 = rotor_speed * rotor_speed;
         for (i, v) in a.data.iter_mut().enumerate() {
             *v = c64::new(
-                self.k0[i] + s2 * self.k2[i] - w2 * self.m0[i],
+                self.k0[i] - w2 * self.m0[i],
                 omega * self.c0[i] + wo * self.g[i],
             );
+        }
+        if let Some(k2) = &self.k2 {
+            let s2 = rotor_speed * rotor_speed;
+            for (v, k) in a.data.iter_mut().zip(k2) {
+                v.re += s2 * k;
+            }
         }
         for s in &self.bearings {
             let bc = BearingCoefficients::of(s.bearing, rotor_speed);

@@ -48,6 +48,19 @@ pub struct Mesh {
     pub h: Vec<f64>,
 }
 
+impl Mesh {
+    /// Radii of the ring elements' nodes (boundaries and midpoints: 2 × elements + 1), m.
+    pub fn nodes(&self) -> Vec<f64> {
+        let mut nodes: Vec<f64> = self
+            .r
+            .windows(2)
+            .flat_map(|w| [w[0], 0.5 * (w[0] + w[1])])
+            .collect();
+        nodes.extend(self.r.last());
+        nodes
+    }
+}
+
 impl DiskGeometry {
     /// Bore radius, m.
     pub fn bore(&self) -> f64 {

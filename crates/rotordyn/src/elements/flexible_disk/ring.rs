@@ -119,13 +119,10 @@ pub(super) fn assemble(geo: &DiskGeometry, fields: Fields, pre: &Prestress) -> B
     let nu = geo.nu;
     let gmod = geo.e / (2.0 * (1.0 + nu));
     let rho = geo.rho;
-    let mut nodes = Vec::with_capacity(nn);
     for e in 0..ne {
         let (r0, r1) = (mesh.r[e], mesh.r[e + 1]);
         let (h0, h1) = (mesh.h[e], mesh.h[e + 1]);
         let len = r1 - r0;
-        nodes.push(r0);
-        nodes.push(0.5 * (r0 + r1));
         // Element blocks: mass, elastic, geometric, softening, Coriolis.
         let mut blk = [[[0.0; MAX]; MAX]; 5];
         for (gp, &(x, wt)) in gauss6().iter().enumerate() {
@@ -201,7 +198,8 @@ pub(super) fn assemble(geo: &DiskGeometry, fields: Fields, pre: &Prestress) -> B
             }
         }
     }
-    nodes.push(mesh.r[ne]);
+    let nodes = mesh.nodes();
+    debug_assert_eq!(nodes.len(), nn);
     let sym = |a: Mat<f64>| Mat::from_fn(ndof, ndof, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
     let [m, ke, ksigma, ksoft, b] = out;
     let (m, ke, ksigma, ksoft) = (sym(m), sym(ke), sym(ksigma), sym(ksoft));
