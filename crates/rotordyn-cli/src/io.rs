@@ -9,7 +9,11 @@ use rotordyn::assembly::{Rotor, RotorSystem};
 /// Reads, validates and assembles a model file in the form it describes.
 pub fn load(path: &Path) -> Result<Rotor> {
     crate::run_record::model_file(path);
-    Ok(Rotor::from_file(path)?)
+    let rotor = Rotor::from_file(path)?;
+    for w in rotor.model().plausibility_warnings() {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+    Ok(rotor)
 }
 
 /// The finite-element system of `rotor` for an analysis only finite-element rotors have;

@@ -291,6 +291,35 @@ fn check_and_ross_detection() {
 }
 
 #[test]
+fn a_shaft_diameter_typed_in_millimetres_is_warned_about() {
+    let d = temp_dir("plausible");
+    let f = d.join("mm.toml");
+    let text = std::fs::read_to_string(native())
+        .unwrap()
+        .replacen("od = 0.05", "od = 50", 1);
+    std::fs::write(&f, text).unwrap();
+    let fs = f.display().to_string();
+    let o = run(&["check", &fs, "--json"]);
+    assert!(o.status.success(), "a warning does not fail the run");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("mm.toml") && stderr.contains("outer diameter 50 m"),
+        "{stderr}"
+    );
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let w = v["warnings"].as_array().expect("warnings in check --json");
+    // 50 m of steel over 1.5 m: 2.3e7 kg, beyond the 1e6 kg bound.
+    assert!(
+        w.iter().any(|s| s.as_str().unwrap().contains("rotor mass")),
+        "{w:?}"
+    );
+    // The unmodified file has no warnings field at all.
+    let v = json(&["check", &native(), "--json"]);
+    assert!(v.get("warnings").is_none(), "{v}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
 fn error_exits() {
     let d = temp_dir("err");
     let missing = d.join("no-such-model.toml").display().to_string();

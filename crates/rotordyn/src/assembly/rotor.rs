@@ -101,6 +101,9 @@ pub struct RotorSummary {
     /// Labels of the nonlinear elements.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub nonlinear_elements: Vec<String>,
+    /// Values a unit slip usually produces ([`Model::plausibility_warnings`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 impl Rotor {
@@ -332,6 +335,7 @@ impl Rotor {
                     length_m: None,
                     total_mass_kg: l.m1 + l.m2 + l.m3 + blade_mass,
                     nonlinear_elements: nonlinear,
+                    warnings: model.plausibility_warnings(),
                 }
             }
             Rotor::Fe { sys, .. } | Rotor::BladedFe { sys, .. } => {
@@ -360,6 +364,7 @@ impl Rotor {
                     length_m: Some(model.node_positions().last().copied().unwrap_or(0.0)),
                     total_mass_kg: model.total_mass() + blade_mass,
                     nonlinear_elements: nonlinear,
+                    warnings: model.plausibility_warnings(),
                 }
             }
         })

@@ -13,6 +13,7 @@ pub mod loads;
 pub mod lumped;
 pub mod native;
 pub mod nonlinear;
+pub mod plausible;
 pub mod ross;
 mod validate;
 
