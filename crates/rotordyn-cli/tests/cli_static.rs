@@ -199,3 +199,35 @@ fn static_with_ball_bearings_reports_ball_loads_and_included_elements() {
     assert!(err.contains("left out"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_gravity_transient_of_the_readme_rotor_starts_at_the_static_sag() {
+    // The README's rotor keeps its axial DOFs free (no axial support): the static start must
+    // still converge (it used to stop at a round-off residual of 9e-12 N) and equal `static`.
+    let m = model();
+    let s = json(&["static", &m, "--json"]);
+    let sag = s["nodes"][3]["y_m"].as_f64().unwrap();
+    let t = json(&[
+        "transient",
+        &m,
+        "--gravity",
+        "--speed",
+        "3000",
+        "--revs",
+        "10",
+        "--nodes",
+        "3",
+        "--json",
+    ]);
+    let y = &t["channels"][0]["y"];
+    let mean = y["mean_m"].as_f64().unwrap();
+    // Same linear equations, two solvers: agreement to round-off of the sag (1.4 mm).
+    assert!(
+        (mean / sag - 1.0).abs() < 1e-9,
+        "transient mean {mean} vs static {sag}"
+    );
+    // Started at equilibrium, the rotor stays there: motion below 1e-6 of the sag (the
+    // integrator's tolerance scale; measured 1.2e-12 m), where a drop from rest swings ±sag.
+    let amp = y["amplitude_m_0pk"].as_f64().unwrap();
+    assert!(amp < 1e-6 * sag.abs(), "motion about the sag {amp} m");
+}

@@ -41,6 +41,11 @@ pub const DEFAULT_LENGTH: f64 = 1e-5;
 /// Regularisation μ of the first shifted Jacobian K + μ M, 1/s² (a 1 rad/s spring).
 const MU0: f64 = 1.0;
 const MAX_ITER: usize = 60;
+/// Merit (squared scaled residual) relative to the start's below which a failed line search
+/// means round-off, not a bad step: the residual is then 1e-10 of the load or less, while its
+/// terms k·q are far larger than the load (a stiff shaft: k q ≈ 1e4 N against a 1e2 N weight),
+/// so their rounding (≈ 1e-12 N) is what is left.
+const ROUNDOFF_MERIT: f64 = 1e-20;
 const MIN_LOAD_STEP: f64 = 1.0 / 1024.0;
 
 /// The model's length scale: the smallest clearance of the elements, else [`DEFAULT_LENGTH`].
@@ -147,6 +152,7 @@ fn newton(
         return Err(fail(&q, &r, "the residual could not be evaluated"));
     }
     let mut phi = merit(&r, s);
+    let phi_start = phi;
     // Trust radius on max |Δq_i| / s_i; only nonlinear problems need it.
     let mut radius = if setup.nonlinear { 1.0 } else { f64::INFINITY };
     let mut mu = 0.0f64;
@@ -198,7 +204,7 @@ fn newton(
             alpha *= 0.5;
         }
         if !accepted {
-            if !setup.nonlinear && mu == 0.0 && phi == 0.0 {
+            if (!setup.nonlinear && mu == 0.0 && phi == 0.0) || phi <= ROUNDOFF_MERIT * phi_start {
                 return Ok(q);
             }
             if mu >= 1e12 {
