@@ -52,7 +52,12 @@ pub fn example(name: &str, output: Option<&Path>) -> Result<()> {
         "friswell" | "friswell_5_9_1" => examples::FRISWELL_TOML,
         "brsb" => examples::BRSB_TOML,
         "fan" | "fan_disk" => examples::FAN_DISK_TOML,
-        other => bail!("unknown example '{other}'; available: friswell, brsb, fan"),
+        "compressor" => examples::ROSS_COMPRESSOR_TOML,
+        "sfd" | "sfd_rotor" => examples::SFD_ROTOR_TOML,
+        "duffing" => examples::DUFFING_TOML,
+        other => bail!(
+            "unknown example '{other}'; available: friswell, brsb, fan, compressor, sfd, duffing"
+        ),
     };
     match output {
         Some(p) => rotordyn::output::atomic::write(p, text.as_bytes())?,

@@ -61,9 +61,11 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "rotordyn-demo")]
         out: PathBuf,
     },
-    /// Write a built-in example model file (friswell, brsb, fan: a flexible fan disk).
+    /// Write a built-in example model file (friswell, brsb, fan: a flexible fan disk,
+    /// compressor: ROSS's compressor in ROSS's file format, sfd: a rotor on squeeze-film
+    /// dampers, duffing: the Duffing oscillator).
     Example {
-        /// Example name: friswell, brsb, fan.
+        /// Example name: friswell, brsb, fan, compressor, sfd, duffing.
         name: String,
         /// Output file (default: stdout).
         #[arg(short, long)]

@@ -320,6 +320,24 @@ fn a_shaft_diameter_typed_in_millimetres_is_warned_about() {
 }
 
 #[test]
+fn the_built_in_compressor_is_the_ross_file_and_reads_as_one() {
+    let d = temp_dir("example-compressor");
+    let f = d.join("compressor.toml");
+    let fs = f.display().to_string();
+    ok(&["example", "compressor", "-o", &fs]);
+    // Byte for byte the file ROSS saved (tests/data/ross), so every ROSS agreement test
+    // applies to what a user gets outside the checkout.
+    assert_eq!(
+        std::fs::read(&f).unwrap(),
+        std::fs::read(ross("compressor.toml")).unwrap()
+    );
+    let v = json(&["check", &fs, "--json"]);
+    // ROSS's compressor_example(): 56 nodes × 6 DOFs.
+    assert_eq!(v["dofs"], 336, "{v}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
 fn error_exits() {
     let d = temp_dir("err");
     let missing = d.join("no-such-model.toml").display().to_string();

@@ -262,3 +262,14 @@ pub const BRSB_TOML: &str = include_str!("../../../../examples/brsb.toml");
 
 /// A fan rotor with a flexible (hub-web-rim) disk: Friswell 5.9.1 with disk 2 flexible.
 pub const FAN_DISK_TOML: &str = include_str!("../../../../examples/fan_disk.toml");
+
+/// ROSS's 336-DOF centrifugal compressor (`compressor_example()` of ROSS 2.3.0), as ROSS saves
+/// it: a file in ROSS's format with speed-dependent bearing tables and seals.
+pub const ROSS_COMPRESSOR_TOML: &str = include_str!("../../../../tests/data/ross/compressor.toml");
+
+/// A rotor on two squeeze-film dampers with centring springs, for harmonic balance and sweeps.
+pub const SFD_ROTOR_TOML: &str = include_str!("../../../../examples/sfd_rotor.toml");
+
+/// The Duffing oscillator μq̈ + cq̇ + κq + γq³ = P cos Ωt as a one-node (Jeffcott) model with a
+/// cubic spring, the harmonic-balance benchmark problem.
+pub const DUFFING_TOML: &str = include_str!("../../../../bench/nlvib/duffing.toml");
