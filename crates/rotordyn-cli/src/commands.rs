@@ -3,12 +3,11 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use rotordyn::analysis::bladed_campbell::{bladed_campbell_with, BladedCampbellOptions};
 use rotordyn::analysis::{self, CampbellOptions, ModalOptions, UcsOptions};
-use rotordyn::assembly::bladed::BladedSystem;
 use rotordyn::assembly::Rotor;
 use rotordyn::model::examples;
-use rotordyn::output::{bladed_out, csv_out, modal_out, plots, table};
+use rotordyn::output::campbell_out::{campbell_table, write_campbell_files};
+use rotordyn::output::{csv_out, modal_out, plots, table};
 use rotordyn::units;
 
 use crate::io::{load, out_dir, print_json, progress, write};
@@ -29,13 +28,13 @@ pub fn demo(out: &Path) -> Result<()> {
         .at(units::rpm_to_rad_s(4000.0)),
     )?;
     outln!("{}", table::modal_table(&r));
-    let speeds = units::linspace(0.0, units::rpm_to_rad_s(6000.0), 61);
     let opts = CampbellOptions {
+        speeds_rad_s: units::linspace(0.0, units::rpm_to_rad_s(6000.0), 61),
         n_modes: 6,
         ..Default::default()
     };
-    let c = analysis::campbell(sys, &speeds, &opts)?;
-    outln!("{}", table::campbell_table(&c));
+    let c = analysis::campbell(&rotor, &opts, &|| {})?;
+    outln!("{}", campbell_table(&c));
     out_dir(out)?;
     modal_out::write_modal_files(out, &r, &rotor)?;
     write_campbell_files(out, &c, &opts.orders)?;
@@ -73,15 +72,6 @@ pub fn check(path: &Path, json: bool) -> Result<()> {
         outln!("  {k:20} {v}");
     }
     Ok(())
-}
-
-fn write_campbell_files(dir: &Path, c: &analysis::CampbellResult, orders: &[f64]) -> Result<()> {
-    csv_out::write_campbell(dir, c)?;
-    write(
-        dir,
-        "campbell.svg",
-        &plots::campbell_svg(c, orders, plots::SpeedAxis::Rpm),
-    )
 }
 
 /// Modal analysis at one speed.
@@ -122,31 +112,28 @@ pub fn campbell(
         out_dir(dir)?;
     }
     let rotor = load(path)?;
-    if rotor.is_bladed() {
-        return bladed_campbell_cmd(&rotor, speeds, modes, orders, out);
-    }
-    let sys = rotor.fe_for("campbell")?;
     let speeds = units::parse_speed_range(speeds).context("--speeds")?;
-    let orders = &crate::parse::orders(orders)?;
-    let opts = CampbellOptions {
-        n_modes: modes,
-        orders: orders.to_vec(),
-        refine: true,
-    };
-    if let (Some(lo), Some(hi)) = (speeds.first(), speeds.last()) {
+    let orders = crate::parse::orders(orders)?;
+    if let (Some(sys), Some(lo), Some(hi)) = (rotor.fe(), speeds.first(), speeds.last()) {
         crate::io::warn_tables(sys, lo.min(*hi), lo.max(*hi));
     }
-    let bar = progress(speeds.len() as u64);
-    let c = analysis::campbell::campbell_with_progress(sys, &speeds, &opts, &|| bar.inc(1))?;
+    let opts = CampbellOptions {
+        speeds_rad_s: speeds,
+        n_modes: modes,
+        orders,
+        ..Default::default()
+    };
+    let bar = progress(opts.speeds_rad_s.len() as u64);
+    let c = analysis::campbell(&rotor, &opts, &|| bar.inc(1))?;
     bar.finish_and_clear();
     if out.json {
         print_json(&c)?;
     } else {
-        out!("{}", table::campbell_table(&c));
+        out!("{}", campbell_table(&c));
     }
     if let Some(dir) = &out.out {
         out_dir(dir)?;
-        write_campbell_files(dir, &c, orders)?;
+        write_campbell_files(dir, &c, &opts.orders)?;
     }
     Ok(())
 }
@@ -192,45 +179,6 @@ pub fn ucs(path: &Path, stiffness: &str, modes: usize, map: &str, out: &OutputAr
         out_dir(dir)?;
         csv_out::write_ucs(dir, &u)?;
         write(dir, "ucs.svg", &plots::ucs_svg(&u))?;
-    }
-    Ok(())
-}
-
-/// The bladed system of `rotor` at `speed` (callers check that the rotor is bladed).
-fn bladed_at(rotor: &Rotor, speed: f64) -> rotordyn::error::Result<BladedSystem> {
-    rotor
-        .bladed_at(speed)?
-        .ok_or_else(|| rotordyn::error::Error::Argument("the rotor has no blades".into()))
-}
-
-/// `rotordyn campbell` on a bladed model.
-fn bladed_campbell_cmd(
-    rotor: &Rotor,
-    speeds: &str,
-    modes: usize,
-    orders: &[f64],
-    out: &OutputArgs,
-) -> Result<()> {
-    let speeds = units::parse_speed_range(speeds)?;
-    let orders = &crate::parse::orders(orders)?;
-    let opts = BladedCampbellOptions {
-        n_modes: modes,
-        orders: orders.to_vec(),
-        ..Default::default()
-    };
-    let bar = progress(speeds.len() as u64);
-    let c = bladed_campbell_with(&|s| bladed_at(rotor, s), &speeds, &opts, &|| bar.inc(1))?;
-    bar.finish_and_clear();
-    if out.json {
-        print_json(&c)?;
-    } else {
-        out!("{}", bladed_out::campbell_table(&c));
-    }
-    if let Some(dir) = &out.out {
-        out_dir(dir)?;
-        write(dir, "campbell.csv", &bladed_out::campbell_csv(&c))?;
-        write(dir, "critical_speeds.csv", &bladed_out::critical_csv(&c))?;
-        write(dir, "campbell.svg", &bladed_out::campbell_svg(&c, orders))?;
     }
     Ok(())
 }

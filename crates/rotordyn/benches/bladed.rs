@@ -4,13 +4,11 @@
 //! modal basis. Results: docs/benchmarks.md.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use rotordyn::analysis::bladed_campbell::{
-    bladed_campbell, bladed_campbell_with, BladedCampbellOptions,
-};
+use rotordyn::analysis::campbell::{campbell, CampbellOptions};
 use rotordyn::analysis::floquet::{monodromy, FloquetOptions};
 use rotordyn::analysis::modal::{modal, MethodChoice, ModalOptions};
 use rotordyn::assembly::bladed::BladedSystem;
-use rotordyn::assembly::RotorSystem;
+use rotordyn::assembly::Rotor;
 use rotordyn::elements::blade::{BladeGeometry, Direction};
 use rotordyn::model::blades::{BladeRow, BladeSet};
 use rotordyn::model::examples;
@@ -45,19 +43,18 @@ fn bench(c: &mut Criterion) {
     let brsb = examples::brsb();
     let sys = BladedSystem::from_lumped(brsb.lumped.as_ref().unwrap()).unwrap();
     let speeds = rotordyn::units::linspace(0.0, rotordyn::units::rpm_to_rad_s(6000.0), 50);
-    let opts = BladedCampbellOptions {
+    let opts = CampbellOptions {
         n_modes: 8,
         ..Default::default()
     };
     g.bench_function("brsb campbell 50 speeds", |b| {
-        b.iter(|| bladed_campbell(&sys, &speeds, &opts).unwrap())
+        b.iter(|| campbell(&sys, &opts.over(&speeds), &|| {}).unwrap())
     });
     let model = friswell_24();
-    let rotor = RotorSystem::assemble(&model).unwrap();
-    let build = |s: f64| BladedSystem::from_model(&model, &rotor, s);
+    let rotor = Rotor::assemble(&model).unwrap();
     let speeds = rotordyn::units::linspace(0.0, rotordyn::units::rpm_to_rad_s(10000.0), 50);
     g.bench_function("friswell + 24 blades campbell 50 speeds", |b| {
-        b.iter(|| bladed_campbell_with(&build, &speeds, &opts, &|| {}).unwrap())
+        b.iter(|| campbell(&rotor, &opts.over(&speeds), &|| {}).unwrap())
     });
     // Floquet (forced; Coleman applies to both) at one speed, 10 modes.
     let floquet = |reduce: bool| ModalOptions {
@@ -76,7 +73,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("brsb floquet 6000 rpm reduced basis", |b| {
         b.iter(|| modal(&sys, &floquet(true).at(w)).unwrap())
     });
-    let big = build(w).unwrap();
+    let big = rotor.bladed_at(w).unwrap().expect("blade rows");
     g.bench_function("friswell + 24 blades floquet 6000 rpm reduced basis", |b| {
         b.iter(|| modal(&big, &floquet(true).at(w)).unwrap())
     });

@@ -51,14 +51,14 @@ fn main() {
             ..Default::default()
         };
         let t_campbell = best(repeat, || {
-            campbell(&sys, &speeds, &opts).expect("campbell");
+            campbell(&sys, &opts.over(&speeds), &|| {}).expect("campbell");
         });
         let plain = CampbellOptions {
             refine: false,
             ..opts.clone()
         };
         let t_campbell_grid = best(repeat, || {
-            campbell(&sys, &speeds, &plain).expect("campbell");
+            campbell(&sys, &plain.over(&speeds), &|| {}).expect("campbell");
         });
         out.push(serde_json::json!({
             "model": name, "dofs": sys.n(),

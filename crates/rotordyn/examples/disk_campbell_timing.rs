@@ -31,11 +31,12 @@ fn main() {
         n_modes: 8,
         orders: vec![1.0],
         refine: false,
+        ..Default::default()
     };
     for (name, m) in [("rigid disk", &rigid), ("flexible disk", &flex)] {
         let sys = RotorSystem::assemble(m).unwrap();
         let t = std::time::Instant::now();
-        let r = campbell(&sys, &speeds, &opts).unwrap();
+        let r = campbell(&sys, &opts.over(&speeds), &|| {}).unwrap();
         let dt = t.elapsed().as_secs_f64();
         println!(
             "{name}: {} DOFs, {} speeds, {:.2} ms per speed, first critical {:?} rad/s",

@@ -470,23 +470,25 @@ fn bad_input_is_an_error() {
     let mut o = opts(MethodChoice::Floquet, 4);
     o.floquet.resolution = 0.0;
     assert!(modal(&sys, &o.at(100.0)).is_err());
-    use rotordyn::analysis::bladed_campbell::{bladed_campbell, BladedCampbellOptions};
-    assert!(bladed_campbell(&sys, &[], &BladedCampbellOptions::default()).is_err());
-    assert!(bladed_campbell(&sys, &[2.0, 1.0], &BladedCampbellOptions::default()).is_err());
+    use rotordyn::analysis::campbell::{campbell, CampbellOptions};
+    let none = CampbellOptions::default();
+    assert!(campbell(&sys, &none.over(&[]), &|| {}).is_err());
+    assert!(campbell(&sys, &none.over(&[2.0, 1.0]), &|| {}).is_err());
 }
 
 #[test]
 fn campbell_tracks_the_split_of_the_one_nodal_diameter_pair() {
-    use rotordyn::analysis::bladed_campbell::{bladed_campbell, BladedCampbellOptions};
+    use rotordyn::analysis::campbell::{campbell, CampbellOptions};
     let sys = system(ROTOR, 4, 2);
     let speeds: Vec<f64> = (0..11).map(|i| 60.0 * i as f64).collect();
-    let c = bladed_campbell(
+    let c = campbell(
         &sys,
-        &speeds,
-        &BladedCampbellOptions {
+        &CampbellOptions {
+            speeds_rad_s: speeds,
             n_modes: 10,
             ..Default::default()
         },
+        &|| {},
     )
     .unwrap();
     // Tracks stay continuous: no jump beyond the Ω-driven drift between neighbouring speeds.
@@ -503,7 +505,9 @@ fn campbell_tracks_the_split_of_the_one_nodal_diameter_pair() {
     let nd1: Vec<_> = c
         .modes
         .iter()
-        .filter(|t| t.nodal_diameter == Some(1) && t.kind == ModeKind::Blade)
+        .filter(|t| {
+            t.blades.as_ref().and_then(|b| b.nodal_diameter) == Some(1) && t.kind == ModeKind::Blade
+        })
         .collect();
     assert!(nd1.len() >= 2);
 }

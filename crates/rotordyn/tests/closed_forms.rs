@@ -187,11 +187,12 @@ fn critical_speed_map_agrees_with_campbell_crossing() {
     let speeds = rotordyn::units::linspace(0.0, 400.0, 41);
     let c = campbell(
         &sys,
-        &speeds,
         &CampbellOptions {
+            speeds_rad_s: speeds.clone(),
             n_modes: 6,
             ..Default::default()
         },
+        &|| {},
     )
     .unwrap();
     let fwd: Vec<f64> = c

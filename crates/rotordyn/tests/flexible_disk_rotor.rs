@@ -235,9 +235,10 @@ fn campbell_lists_the_disk_critical_speed() {
         n_modes: 6,
         orders: vec![1.0],
         refine: false,
+        ..Default::default()
     };
     let speeds: Vec<f64> = (0..=12).map(|i| i as f64 * 0.1 * wc).collect();
-    let r = campbell(&sys, &speeds, &opts).unwrap();
+    let r = campbell(&sys, &opts.over(&speeds), &|| {}).unwrap();
     assert_eq!(
         r.disk_critical_speeds.len(),
         1,
@@ -251,7 +252,7 @@ fn campbell_lists_the_disk_critical_speed() {
         "{} vs {wc}",
         c.speed_rad_s
     );
-    let short = campbell(&sys, &speeds[..5], &opts).unwrap();
+    let short = campbell(&sys, &opts.over(&speeds[..5]), &|| {}).unwrap();
     assert!(short.disk_critical_speeds.is_empty());
     let lowest_disk = |w: f64| {
         modal(

@@ -230,11 +230,12 @@ fn friswell_peak_is_at_the_damped_critical_speed() {
     assert!(i > 0 && i < a.len() - 1, "peak at the end of the grid");
     let c = campbell(
         &sys,
-        &linspace(0.0, 200.0, 41),
         &CampbellOptions {
+            speeds_rad_s: linspace(0.0, 200.0, 41),
             n_modes: 6,
             ..Default::default()
         },
+        &|| {},
     )
     .unwrap();
     let crit = c

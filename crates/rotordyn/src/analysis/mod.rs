@@ -3,7 +3,6 @@
 pub mod api684;
 mod band_cache;
 pub mod blade_alone;
-pub mod bladed_campbell;
 mod bladed_modal;
 pub mod campbell;
 pub mod coleman;
@@ -23,6 +22,8 @@ pub mod ucs;
 pub mod unbalance;
 pub mod whirl;
 
-pub use campbell::{campbell, CampbellOptions, CampbellResult, CriticalSpeed};
+pub use campbell::{
+    campbell, CampbellOptions, CampbellResult, CampbellSystem, CriticalSpeed, Progress, Track,
+};
 pub use modal::{modal, ModalOptions, ModalResult, ModalSystem, Mode, ModeKind, Whirl};
 pub use ucs::{ucs, UcsMap, UcsOptions, UcsResult};

@@ -2,7 +2,6 @@
 
 use std::path::Path;
 
-use crate::analysis::campbell::CampbellResult;
 use crate::analysis::modal::ModalResult;
 use crate::analysis::ucs::UcsResult;
 use crate::assembly::{Dof, DofMap};
@@ -85,66 +84,6 @@ pub fn write_modal(dir: &Path, r: &ModalResult, dofs: &DofMap) -> Result<()> {
             }
             row(&mut w, &p, &cells)?;
         }
-    }
-    done(w, &p)
-}
-
-/// Writes `campbell.csv` (speed × mode frequencies and log decs) and `critical_speeds.csv`.
-pub fn write_campbell(dir: &Path, c: &CampbellResult) -> Result<()> {
-    let p = dir.join("campbell.csv");
-    let mut w = writer(&p)?;
-    let mut header = vec!["speed_rad_s".to_string(), "speed_rpm".into()];
-    for i in 0..c.modes.len() {
-        header.push(format!("mode{i}_wn_rad_s"));
-        header.push(format!("mode{i}_wd_rad_s"));
-        header.push(format!("mode{i}_log_dec"));
-        header.push(format!("mode{i}_whirl"));
-    }
-    row(&mut w, &p, &header)?;
-    for (s, speed) in c.speeds_rad_s.iter().enumerate() {
-        let mut cells = vec![
-            speed.to_string(),
-            crate::units::rad_s_to_rpm(*speed).to_string(),
-        ];
-        for m in &c.modes {
-            cells.push(m.natural_frequency_rad_s[s].to_string());
-            cells.push(m.damped_frequency_rad_s[s].to_string());
-            cells.push(m.log_dec[s].to_string());
-            cells.push(whirl_name(m.whirl_at[s]).into());
-        }
-        row(&mut w, &p, &cells)?;
-    }
-    done(w, &p)?;
-    let p = dir.join("critical_speeds.csv");
-    let mut w = writer(&p)?;
-    row(
-        &mut w,
-        &p,
-        &[
-            "order",
-            "speed_rad_s",
-            "speed_rpm",
-            "mode",
-            "whirl",
-            "kind",
-            "log_dec",
-        ]
-        .map(String::from),
-    )?;
-    for k in &c.critical_speeds {
-        row(
-            &mut w,
-            &p,
-            &[
-                k.order.to_string(),
-                k.speed_rad_s.to_string(),
-                k.speed_rpm.to_string(),
-                k.mode.to_string(),
-                whirl_name(k.whirl).into(),
-                kind_name(k.kind).into(),
-                k.log_dec.to_string(),
-            ],
-        )?;
     }
     done(w, &p)
 }

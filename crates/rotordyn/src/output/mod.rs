@@ -3,6 +3,7 @@
 pub mod atomic;
 pub mod bladed_out;
 pub mod bladed_plots;
+pub mod campbell_out;
 pub mod csv_out;
 pub mod disk_plots;
 pub mod finite;

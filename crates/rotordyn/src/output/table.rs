@@ -1,6 +1,5 @@
 //! Plain-text tables for people.
 
-use crate::analysis::campbell::CampbellResult;
 use crate::analysis::modal::{ModalResult, ModeKind, Whirl};
 use crate::analysis::ucs::UcsResult;
 use crate::units::rad_s_to_rpm;
@@ -124,91 +123,6 @@ pub fn modal_table(r: &ModalResult) -> String {
     s.push_str(&render(&header, &rows));
     if nd {
         s.push_str("\nND: nodal diameters of a flexible-disk mode (whirl: its travelling-wave direction in the fixed frame)\n");
-    }
-    s
-}
-
-/// The Campbell summary: each mode at the first and last speed, and the critical speeds.
-pub fn campbell_table(c: &CampbellResult) -> String {
-    let (a, b) = (c.speeds_rad_s[0], *c.speeds_rad_s.last().unwrap_or(&0.0));
-    let mut s = format!(
-        "Campbell diagram, {} speeds from {:.1} to {:.1} rpm\n\n",
-        c.speeds_rad_s.len(),
-        rad_s_to_rpm(a),
-        rad_s_to_rpm(b)
-    );
-    let rows: Vec<Vec<String>> = c
-        .modes
-        .iter()
-        .enumerate()
-        .map(|(i, m)| {
-            let min_ld = m.log_dec.iter().copied().fold(f64::INFINITY, f64::min);
-            vec![
-                i.to_string(),
-                kind_name(m.kind).into(),
-                whirl_name(m.whirl).into(),
-                format!("{:.3}", m.natural_frequency_rad_s[0]),
-                format!(
-                    "{:.3}",
-                    m.natural_frequency_rad_s
-                        .last()
-                        .copied()
-                        .unwrap_or(f64::NAN)
-                ),
-                fixed(min_ld, 4),
-                format!("{:.3}", m.min_mac),
-            ]
-        })
-        .collect();
-    s.push_str(&render(
-        &[
-            "mode",
-            "kind",
-            "whirl",
-            "wn first rad/s",
-            "wn last rad/s",
-            "min log dec",
-            "min MAC",
-        ],
-        &rows,
-    ));
-    s.push_str("\nCritical speeds (damped frequency = order × speed)\n\n");
-    let rows: Vec<Vec<String>> = c
-        .critical_speeds
-        .iter()
-        .map(|k| {
-            vec![
-                format!("{}X", k.order),
-                format!("{:.1}", k.speed_rpm),
-                format!("{:.4}", k.speed_rad_s),
-                k.mode.to_string(),
-                whirl_name(k.whirl).into(),
-                kind_name(k.kind).into(),
-                fixed(k.log_dec, 4),
-            ]
-        })
-        .collect();
-    s.push_str(&render(
-        &["order", "rpm", "rad/s", "mode", "whirl", "kind", "log dec"],
-        &rows,
-    ));
-    if !c.disk_critical_speeds.is_empty() {
-        s.push_str(
-            "\nDisk critical speeds (a flexible disk's backward travelling wave at zero frequency in the fixed frame)\n\n",
-        );
-        let rows: Vec<Vec<String>> = c
-            .disk_critical_speeds
-            .iter()
-            .map(|d| {
-                vec![
-                    d.disk.clone(),
-                    d.nodal_diameters.to_string(),
-                    format!("{:.1}", rad_s_to_rpm(d.speed_rad_s)),
-                    format!("{:.4}", d.speed_rad_s),
-                ]
-            })
-            .collect();
-        s.push_str(&render(&["disk", "ND", "rpm", "rad/s"], &rows));
     }
     s
 }

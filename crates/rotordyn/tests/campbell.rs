@@ -1,15 +1,16 @@
-//! Bladed Campbell diagram: tracking through the veering of the brsb example (continuity,
-//! labels, adaptive subdivision) and critical speeds (refined crossings checked by
-//! independent modal solves, and against the plain rotor's with light blades).
+//! Campbell diagram, one engine for every rotor form. A rotor with blade stages: tracking
+//! through the veering of the brsb example (continuity, labels, adaptive subdivision) and
+//! critical speeds (refined crossings checked by independent modal solves, and against the
+//! plain rotor's with light blades). A finite-element rotor: the subdivision it gains, and
+//! the option checks.
 
-use rotordyn::analysis::bladed_campbell::{
-    bladed_campbell, bladed_campbell_with, BladedCampbellOptions, BladedCampbellResult,
+use rotordyn::analysis::campbell::{
+    campbell, BladeCrossing, BladeTrack, CampbellOptions, CampbellResult, CriticalSpeed, Track,
 };
-use rotordyn::analysis::campbell::{campbell, CampbellOptions};
 use rotordyn::analysis::modal::{modal, Frame, ModalOptions};
 use rotordyn::analysis::ModeKind;
 use rotordyn::assembly::bladed::BladedSystem;
-use rotordyn::assembly::RotorSystem;
+use rotordyn::assembly::{Rotor, RotorSystem};
 use rotordyn::model::{examples, Model};
 use rotordyn::units::{linspace, rpm_to_rad_s};
 
@@ -17,12 +18,22 @@ fn brsb() -> BladedSystem {
     BladedSystem::from_lumped(examples::brsb().lumped.as_ref().unwrap()).unwrap()
 }
 
-fn run(sys: &BladedSystem, speeds: &[f64], opts: &BladedCampbellOptions) -> BladedCampbellResult {
-    bladed_campbell(sys, speeds, opts).unwrap()
+fn run(sys: &BladedSystem, speeds: &[f64], opts: &CampbellOptions) -> CampbellResult {
+    campbell(sys, &opts.over(speeds), &|| {}).unwrap()
 }
 
-fn opts(n: usize, orders: &[f64]) -> BladedCampbellOptions {
-    BladedCampbellOptions {
+/// The blade view of a track of a bladed rotor.
+fn bt(t: &Track) -> &BladeTrack {
+    t.blades.as_ref().expect("a bladed track")
+}
+
+/// The blade view of a crossing of a bladed rotor.
+fn bx(c: &CriticalSpeed) -> &BladeCrossing {
+    c.blades.as_ref().expect("a bladed crossing")
+}
+
+fn opts(n: usize, orders: &[f64]) -> CampbellOptions {
+    CampbellOptions {
         n_modes: n,
         orders: orders.to_vec(),
         ..Default::default()
@@ -53,10 +64,12 @@ fn tracks_stay_continuous_and_keep_their_labels_through_the_brsb_veering() {
             );
             // Labels change only gradually: a nodal diameter stays, and a mode goes from
             // blade to lateral (or back) only through `coupled`.
-            if let (Some(x), Some(y)) = (tr.nodal_diameter_at[i - 1], tr.nodal_diameter_at[i]) {
+            if let (Some(x), Some(y)) =
+                (bt(tr).nodal_diameter_at[i - 1], bt(tr).nodal_diameter_at[i])
+            {
                 assert_eq!(x, y, "track {t} nodal diameter flips at {}", speeds[i]);
             }
-            let (ka, kb) = (tr.kind_at[i - 1], tr.kind_at[i]);
+            let (ka, kb) = (bt(tr).kind_at[i - 1], bt(tr).kind_at[i]);
             let direct = matches!(
                 (ka, kb),
                 (ModeKind::Blade, ModeKind::Lateral) | (ModeKind::Lateral, ModeKind::Blade)
@@ -69,19 +82,19 @@ fn tracks_stay_continuous_and_keep_their_labels_through_the_brsb_veering() {
     // and exchange their character (blade-dominated ↔ rotor-dominated).
     let nd1: Vec<usize> = (0..c.modes.len())
         .filter(|&t| {
-            c.modes[t].nodal_diameter_at.contains(&Some(1))
+            bt(&c.modes[t]).nodal_diameter_at.contains(&Some(1))
                 && c.modes[t].whirl == rotordyn::analysis::Whirl::Forward
-                && c.modes[t].blade_energy_fraction[0] > 1e-3
+                && bt(&c.modes[t]).blade_energy_fraction[0] > 1e-3
         })
         .collect();
     assert_eq!(nd1.len(), 2, "{nd1:?}");
     let (lo, hi) = (nd1[0], nd1[1]);
-    let rot = |t: usize, i: usize| c.modes[t].rotating_frequency_rad_s[i].unwrap();
+    let rot = |t: usize, i: usize| bt(&c.modes[t]).rotating_frequency_rad_s[i].unwrap();
     let gap = (0..speeds.len())
         .map(|i| rot(hi, i) - rot(lo, i))
         .fold(f64::INFINITY, f64::min);
     assert!(gap > 0.0, "branches cross: {gap}");
-    let be = |t: usize, i: usize| c.modes[t].blade_energy_fraction[i];
+    let be = |t: usize, i: usize| bt(&c.modes[t]).blade_energy_fraction[i];
     let last = speeds.len() - 1;
     println!(
         "veering: min gap {:.2} Hz; blade energy lower {:.3} → {:.3}, upper {:.3} → {:.3}",
@@ -115,8 +128,8 @@ fn subdivision_recovers_the_fine_grid_tracks_from_a_coarse_grid() {
         }
     }
     // Without subdivision the 4000 rpm steps across the veering are ambiguous.
-    let none = BladedCampbellOptions {
-        max_subdivisions: 0,
+    let none = CampbellOptions {
+        max_subdivisions: Some(0),
         ..opts(12, &[1.0])
     };
     let n = run(&sys, &coarse, &none);
@@ -132,14 +145,20 @@ fn critical_speeds_are_modal_solutions_on_the_order_lines() {
     let c = run(&sys, &speeds, &opts(12, &[1.0, 4.0]));
     assert!(c.critical_speeds.len() >= 6, "{}", c.critical_speeds.len());
     // Both frames occur: rotor modes on 1× and 4× (inertial), blade modes on 4× (rotating).
-    assert!(c.critical_speeds.iter().any(|x| x.frame == Frame::Inertial));
-    assert!(c.critical_speeds.iter().any(|x| x.frame == Frame::Rotating));
+    assert!(c
+        .critical_speeds
+        .iter()
+        .any(|x| x.frame() == Frame::Inertial));
+    assert!(c
+        .critical_speeds
+        .iter()
+        .any(|x| x.frame() == Frame::Rotating));
     let mo = ModalOptions {
         n_modes: Some(20),
         ..Default::default()
     };
     for cs in &c.critical_speeds {
-        assert!(cs.converged, "{cs:?}");
+        assert!(bx(cs).converged, "{cs:?}");
         let kw = cs.order * cs.speed_rad_s;
         // An independent modal solve at the reported speed has a mode whose frequency in the
         // crossing's frame is k·Ω to the refinement tolerance (relative 1e-9) plus the
@@ -147,14 +166,14 @@ fn critical_speeds_are_modal_solutions_on_the_order_lines() {
         let r = modal(&sys, &mo.at(cs.speed_rad_s)).unwrap();
         let best = r
             .flexible()
-            .filter_map(|m| m.frequency_in(cs.frame))
+            .filter_map(|m| m.frequency_in(cs.frame()))
             .map(|f| (f - kw).abs())
             .fold(f64::INFINITY, f64::min);
         assert!(best <= (1e-9 + 1e-12) * kw, "{cs:?}: closest {best:e}");
         // Engine order rule on four blades: reported for rotating-frame crossings only.
         assert_eq!(
-            cs.engine_order_match.is_some(),
-            cs.frame == Frame::Rotating && cs.nodal_diameter.is_some()
+            bx(cs).engine_order_match.is_some(),
+            cs.frame() == Frame::Rotating && bx(cs).nodal_diameter.is_some()
         );
     }
     // The grid does not decide the crossing: another grid finds the same speeds.
@@ -162,7 +181,7 @@ fn critical_speeds_are_modal_solutions_on_the_order_lines() {
     let d = run(&sys, &other, &opts(12, &[1.0, 4.0]));
     assert_eq!(c.critical_speeds.len(), d.critical_speeds.len());
     for (a, b) in c.critical_speeds.iter().zip(&d.critical_speeds) {
-        assert_eq!(a.frame, b.frame);
+        assert_eq!(a.frame(), b.frame());
         // Both within 1e-9 of k·Ω on the same smooth branch: speeds agree to ~1e-9 / |1 − slope/k|.
         assert!(
             (a.speed_rad_s - b.speed_rad_s).abs() <= 1e-7 * a.speed_rad_s,
@@ -175,7 +194,7 @@ fn critical_speeds_are_modal_solutions_on_the_order_lines() {
     let first: Vec<_> = c
         .critical_speeds
         .iter()
-        .filter(|x| x.order == 1.0 && x.frame == Frame::Inertial && x.kind == ModeKind::Lateral)
+        .filter(|x| x.order == 1.0 && x.frame() == Frame::Inertial && x.kind == ModeKind::Lateral)
         .collect();
     assert!(first.len() >= 2);
     for x in &first[..2] {
@@ -200,17 +219,19 @@ fn light_blades_leave_the_plain_rotor_critical_speeds() {
     let rotor = RotorSystem::assemble(&model).unwrap();
     let speeds = linspace(0.0, rpm_to_rad_s(8000.0), 41);
     let build = |s: f64| BladedSystem::from_model(&model, &rotor, s);
-    let b = bladed_campbell_with(&build, &speeds, &opts(6, &[1.0]), &|| {}).unwrap();
+    let bladed = Rotor::assemble(&model).unwrap();
+    let b = campbell(&bladed, &opts(6, &[1.0]).over(&speeds), &|| {}).unwrap();
     let mut plain_model = model.clone();
     plain_model.blades.clear();
     let plain = RotorSystem::assemble(&plain_model).unwrap();
     let p = campbell(
         &plain,
-        &speeds,
         &CampbellOptions {
+            speeds_rad_s: speeds.clone(),
             n_modes: 6,
             ..Default::default()
         },
+        &|| {},
     )
     .unwrap();
     // First-order perturbation: the blades add mass δm and polar inertia δJ = Σ S2 at the
@@ -225,7 +246,7 @@ fn light_blades_leave_the_plain_rotor_critical_speeds() {
     let inertial: Vec<_> = b
         .critical_speeds
         .iter()
-        .filter(|x| x.frame == Frame::Inertial)
+        .filter(|x| x.frame() == Frame::Inertial)
         .collect();
     assert_eq!(inertial.len(), p.critical_speeds.len());
     assert!(!p.critical_speeds.is_empty());
@@ -251,11 +272,201 @@ fn bad_orders_and_thresholds_are_errors() {
     let sys = brsb();
     let s = [0.0, 100.0];
     for o in [0.0, -1.0, f64::NAN] {
-        assert!(bladed_campbell(&sys, &s, &opts(4, &[o])).is_err());
+        assert!(campbell(&sys, &opts(4, &[o]).over(&s), &|| {}).is_err());
     }
-    let bad = BladedCampbellOptions {
+    let bad = CampbellOptions {
         mac_threshold: 1.5,
         ..opts(4, &[1.0])
     };
-    assert!(bladed_campbell(&sys, &s, &bad).is_err());
+    assert!(campbell(&sys, &bad.over(&s), &|| {}).is_err());
+}
+
+fn friswell() -> RotorSystem {
+    RotorSystem::assemble(&examples::friswell_5_9_1(6)).unwrap()
+}
+
+fn fe_opts(speeds: Vec<f64>) -> CampbellOptions {
+    CampbellOptions {
+        speeds_rad_s: speeds,
+        n_modes: 6,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn finite_element_subdivision_is_opt_in_and_recovers_the_fine_grid_tracks() {
+    let sys = friswell();
+    let top = rpm_to_rad_s(8000.0);
+    let fine = linspace(0.0, top, 41);
+    let coarse = linspace(0.0, top, 3);
+    // Default: no subdivision (today's tracker), the same result as asking for none.
+    let d = campbell(&sys, &fe_opts(coarse.clone()), &|| {}).unwrap();
+    let zero = CampbellOptions {
+        max_subdivisions: Some(0),
+        ..fe_opts(coarse.clone())
+    };
+    let z = campbell(&sys, &zero, &|| {}).unwrap();
+    assert!(d.subdivision_speeds_rad_s.is_empty() && d.notes.is_empty());
+    assert_eq!(
+        serde_json::to_string(&d).unwrap(),
+        serde_json::to_string(&z).unwrap()
+    );
+    // Asked for, the coarse steps (4000 rpm) are halved where the subspace MAC is below 0.8,
+    // and the tracks at the grid speeds are those of the fine grid tracked without it.
+    let sub = CampbellOptions {
+        max_subdivisions: Some(5),
+        ..fe_opts(coarse.clone())
+    };
+    let s = campbell(&sys, &sub, &|| {}).unwrap();
+    let f = campbell(&sys, &fe_opts(fine.clone()), &|| {}).unwrap();
+    assert!(!s.subdivision_speeds_rad_s.is_empty(), "{:?}", s.notes);
+    assert!(s.notes.iter().any(|n| n.contains("extra speeds")));
+    for (t, (a, b)) in f.modes.iter().zip(&s.modes).enumerate() {
+        for (i, &w) in coarse.iter().enumerate() {
+            let j = fine
+                .iter()
+                .position(|&x| (x - w).abs() < 1e-9 * w.max(1.0))
+                .unwrap();
+            let (x, y) = (a.damped_frequency_rad_s[j], b.damped_frequency_rad_s[i]);
+            // The same modal solve at the same speed: equal unless the tracks differ.
+            assert!((x - y).abs() <= 1e-9 * x, "track {t} at {w}: {x} vs {y}");
+        }
+    }
+}
+
+#[test]
+fn finite_element_options_are_checked_with_the_option_named() {
+    let sys = friswell();
+    let speeds = vec![0.0, 100.0];
+    let err = |o: CampbellOptions| campbell(&sys, &o, &|| {}).unwrap_err().to_string();
+    for o in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let e = err(CampbellOptions {
+            orders: vec![1.0, o],
+            ..fe_opts(speeds.clone())
+        });
+        assert!(
+            e.contains(&format!("order {o}")) && e.contains("positive"),
+            "{e}"
+        );
+    }
+    let e = err(CampbellOptions {
+        mac_threshold: 1.5,
+        ..fe_opts(speeds.clone())
+    });
+    assert!(
+        e.contains("mac_threshold = 1.5") && e.contains("0 ≤ MAC < 1"),
+        "{e}"
+    );
+    let e = err(fe_opts(vec![0.0, f64::NAN]));
+    assert!(e.contains("speed NaN") && e.contains("finite"), "{e}");
+    let e = err(fe_opts(vec![100.0, 50.0]));
+    assert!(e.contains("speed 50 rad/s after 100 rad/s"), "{e}");
+    let e = err(fe_opts(vec![]));
+    assert!(e.contains("no speeds"), "{e}");
+}
+
+#[test]
+fn json_keeps_each_forms_fields_and_adds_only_those_with_a_value() {
+    let key_set = |v: &serde_json::Value| -> Vec<String> {
+        let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        k.sort();
+        k
+    };
+    let sys = friswell();
+    let fe = campbell(
+        &sys,
+        &fe_opts(linspace(0.0, rpm_to_rad_s(4000.0), 11)),
+        &|| {},
+    )
+    .unwrap();
+    let v = serde_json::to_value(&fe).unwrap();
+    // Exactly the fields of the finite-element result before the engines were merged.
+    assert_eq!(
+        key_set(&v),
+        [
+            "critical_speeds",
+            "disk_critical_speeds",
+            "modes",
+            "speeds_rad_s"
+        ]
+    );
+    assert_eq!(
+        key_set(&v["modes"][0]),
+        [
+            "damped_frequency_rad_s",
+            "kind",
+            "log_dec",
+            "min_mac",
+            "natural_frequency_rad_s",
+            "whirl",
+            "whirl_at"
+        ]
+    );
+    assert_eq!(
+        key_set(&v["critical_speeds"][0]),
+        [
+            "kind",
+            "log_dec",
+            "mode",
+            "order",
+            "speed_rad_s",
+            "speed_rpm",
+            "whirl"
+        ]
+    );
+    let b = run(
+        &brsb(),
+        &linspace(0.0, rpm_to_rad_s(12000.0), 13),
+        &opts(6, &[1.0, 4.0]),
+    );
+    let v = serde_json::to_value(&b).unwrap();
+    // The bladed result's fields (no disk critical speeds: none to report).
+    assert_eq!(
+        key_set(&v),
+        [
+            "critical_speeds",
+            "methods",
+            "modes",
+            "notes",
+            "speeds_rad_s",
+            "subdivision_speeds_rad_s"
+        ]
+    );
+    let track = key_set(&v["modes"][0]);
+    for k in [
+        "kind",
+        "nodal_diameter",
+        "couples_with",
+        "whirl",
+        "frame",
+        "damped_frequency_rad_s",
+        "natural_frequency_rad_s",
+        "log_dec",
+        "frame_at",
+        "inertial_frequency_rad_s",
+        "rotating_frequency_rad_s",
+        "kind_at",
+        "nodal_diameter_at",
+        "blade_energy_fraction",
+        "min_mac",
+    ] {
+        assert!(track.contains(&k.to_string()), "{k} missing: {track:?}");
+    }
+    let cs = key_set(&v["critical_speeds"][0]);
+    for k in [
+        "order",
+        "frame",
+        "speed_rad_s",
+        "speed_rpm",
+        "frequency_rad_s",
+        "mode",
+        "kind",
+        "nodal_diameter",
+        "whirl",
+        "log_dec",
+        "residual_rad_s",
+        "converged",
+    ] {
+        assert!(cs.contains(&k.to_string()), "{k} missing: {cs:?}");
+    }
 }
