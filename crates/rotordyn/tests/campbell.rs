@@ -470,3 +470,126 @@ fn json_keeps_each_forms_fields_and_adds_only_those_with_a_value() {
         assert!(cs.contains(&k.to_string()), "{k} missing: {cs:?}");
     }
 }
+
+#[test]
+fn api684_marks_heavily_damped_and_unexcitable_crossings_of_the_compressor() {
+    use rotordyn::analysis::api684::peaks;
+    use rotordyn::analysis::campbell::{NotCritical, API684_MIN_AF};
+    use rotordyn::analysis::unbalance::{unbalance_response, Probe, Unbalance, UnbalanceOptions};
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../");
+    let model = Model::from_file(format!("{root}tests/data/ross/compressor.toml")).unwrap();
+    let sys = RotorSystem::assemble(&model).unwrap();
+    let top = rpm_to_rad_s(12000.0);
+    let o = CampbellOptions {
+        speeds_rad_s: linspace(0.0, top, 50),
+        n_modes: 8,
+        orders: vec![1.0, 2.0, 3.0],
+        ..Default::default()
+    };
+    let c = campbell(&sys, &o, &|| {}).unwrap();
+    let af = |ld: f64| {
+        let zeta = ld / (4.0 * std::f64::consts::PI.powi(2) + ld * ld).sqrt();
+        1.0 / (2.0 * zeta)
+    };
+    let mut seen = (0, 0, 0);
+    for k in &c.critical_speeds {
+        match k.not_critical {
+            Some(NotCritical::NotExcitedByUnbalance) => {
+                assert!(
+                    matches!(k.kind, ModeKind::Torsional | ModeKind::Axial),
+                    "{k:?}"
+                );
+                seen.0 += 1;
+            }
+            Some(NotCritical::HeavilyDamped) => {
+                assert!(af(k.log_dec) < API684_MIN_AF, "{k:?}");
+                seen.1 += 1;
+            }
+            None => {
+                assert!(
+                    k.kind == ModeKind::Lateral && af(k.log_dec) >= API684_MIN_AF,
+                    "{k:?}"
+                );
+                seen.2 += 1;
+            }
+        }
+    }
+    // The torsional mode (3341 rad/s) crosses 3X near 10 600 rpm; the near-overdamped modes
+    // of the seals cross 1X at low speed (log dec of thousands); one lightly damped forward
+    // bending mode crosses 1X near 9 960 rpm.
+    assert!(seen.0 >= 1 && seen.1 >= 2 && seen.2 >= 1, "{seen:?}");
+    // The table lists the marked crossings apart, with the reason, and the SVG apart too.
+    let table = rotordyn::output::campbell_out::campbell_table(&c);
+    let (_, crit) = table.split_once("Critical speeds (").unwrap();
+    let (listed, marked) = crit
+        .split_once("not critical speeds (API 684")
+        .expect("a section of the crossings that are not critical speeds");
+    assert!(
+        !listed.contains("torsional") && marked.contains("torsional"),
+        "{table}"
+    );
+    assert!(marked.contains("not excited by unbalance") && marked.contains("heavily damped"));
+    let svg = rotordyn::output::campbell_out::campbell_svg(
+        &c,
+        &o.orders,
+        rotordyn::output::campbell_out::SpeedAxis::Rpm,
+    );
+    assert!(svg.contains(">not critical (API 684)</text>"));
+    // Independent check by the forced response (ROSS's unbalance case: 1e-4 kg·m at node
+    // 29, probe there): its resonances of half-power amplification factor ≥ 2.5 are the
+    // unmarked forward 1X crossings and no others. A peak is matched to a crossing within 5 %:
+    // an unbalance force (∝ Ω²) peaks above the natural frequency (by 1/√(1−2ζ²), 1 % at
+    // ζ = 0.1) and the bearing and seal coefficients change with speed, which moves this
+    // rotor's peak 2.8 % above its crossing; the grid step is 0.2 %.
+    let speeds = linspace(0.0, top, 601);
+    let r = unbalance_response(
+        &sys,
+        &UnbalanceOptions {
+            unbalances: vec![Unbalance {
+                node: 29,
+                magnitude_kg_m: 1e-4,
+                phase_deg: 0.0,
+            }],
+            speeds: speeds.clone(),
+            probes: vec![Probe {
+                node: 29,
+                angle_deg: 0.0,
+            }],
+            shape_speed: None,
+        },
+    )
+    .unwrap();
+    let p = peaks(&speeds, &r.probes[0].amplitude_m_0pk).unwrap();
+    let resonances: Vec<f64> = p
+        .iter()
+        .filter(|q| q.amplification_factor.is_some_and(|a| a >= API684_MIN_AF))
+        .map(|q| q.speed_rad_s)
+        .collect();
+    let forward_1x: Vec<_> = c
+        .critical_speeds
+        .iter()
+        .filter(|k| k.order == 1.0 && k.whirl == rotordyn::analysis::Whirl::Forward)
+        .collect();
+    for k in &forward_1x {
+        println!(
+            "1X forward {:.1} rad/s δ {:.3} {:?}",
+            k.speed_rad_s, k.log_dec, k.not_critical
+        );
+        let hit = resonances
+            .iter()
+            .any(|w| (w - k.speed_rad_s).abs() <= 0.05 * k.speed_rad_s);
+        assert_eq!(
+            hit,
+            k.not_critical.is_none(),
+            "{k:?}: resonances {resonances:?}"
+        );
+    }
+    for w in &resonances {
+        let listed = forward_1x
+            .iter()
+            .filter(|k| k.not_critical.is_none())
+            .any(|k| (w - k.speed_rad_s).abs() <= 0.05 * k.speed_rad_s);
+        assert!(listed, "resonance at {w} rad/s is no listed critical speed");
+    }
+    assert!(!resonances.is_empty());
+}

@@ -22,7 +22,8 @@ use rayon::prelude::*;
 pub use critical::{engine_order_match, REFINE_TOL};
 pub use tracking::mac;
 pub use types::{
-    BladeCrossing, BladeTrack, CampbellOptions, CampbellResult, CriticalSpeed, Progress, Track,
+    BladeCrossing, BladeTrack, CampbellOptions, CampbellResult, CriticalSpeed, NotCritical,
+    Progress, Track, API684_MIN_AF,
 };
 
 use self::sweep::{BladedSweep, FeSweep, Source, Sweep, Tuning};

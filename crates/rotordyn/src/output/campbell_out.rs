@@ -10,7 +10,7 @@ use std::path::Path;
 
 pub use svg::{campbell_svg, SpeedAxis};
 
-use crate::analysis::campbell::{CampbellResult, CriticalSpeed};
+use crate::analysis::campbell::{CampbellResult, CriticalSpeed, NotCritical};
 use crate::analysis::modal::Frame;
 use crate::error::Result;
 use crate::output::bladed_out::{frame_name, kind_label};
@@ -77,25 +77,40 @@ fn fe_table(c: &CampbellResult) -> String {
     ];
     s.push_str(&render(&header, &rows));
     s.push_str("\nCritical speeds (damped frequency = order × speed)\n\n");
-    let rows: Vec<Vec<String>> = c
+    let row = |k: &CriticalSpeed| {
+        vec![
+            format!("{}X", k.order),
+            format!("{:.1}", k.speed_rpm),
+            format!("{:.4}", k.speed_rad_s),
+            k.mode.to_string(),
+            whirl_name(k.whirl).into(),
+            kind_name(k.kind).into(),
+            fixed(k.log_dec, 4),
+        ]
+    };
+    let header = ["order", "rpm", "rad/s", "mode", "whirl", "kind", "log dec"];
+    let (listed, marked): (Vec<&CriticalSpeed>, Vec<&CriticalSpeed>) = c
         .critical_speeds
         .iter()
-        .map(|k| {
-            vec![
-                format!("{}X", k.order),
-                format!("{:.1}", k.speed_rpm),
-                format!("{:.4}", k.speed_rad_s),
-                k.mode.to_string(),
-                whirl_name(k.whirl).into(),
-                kind_name(k.kind).into(),
-                fixed(k.log_dec, 4),
-            ]
-        })
-        .collect();
-    s.push_str(&render(
-        &["order", "rpm", "rad/s", "mode", "whirl", "kind", "log dec"],
-        &rows,
-    ));
+        .partition(|k| k.not_critical.is_none());
+    let rows: Vec<Vec<String>> = listed.iter().map(|k| row(k)).collect();
+    s.push_str(&render(&header, &rows));
+    if !marked.is_empty() {
+        s.push_str(
+            "\nCrossings that are not critical speeds (API 684: heavily damped, amplification factor below 2.5; or a mode unbalance does not excite)\n\n",
+        );
+        let rows: Vec<Vec<String>> = marked
+            .iter()
+            .map(|k| {
+                let mut r = row(k);
+                r.push(k.not_critical.map_or("", |n| n.text()).to_string());
+                r
+            })
+            .collect();
+        let mut h = header.to_vec();
+        h.push("why");
+        s.push_str(&render(&h, &rows));
+    }
     if !c.disk_critical_speeds.is_empty() {
         s.push_str(
             "\nDisk critical speeds (a flexible disk's backward travelling wave at zero frequency in the fixed frame)\n\n",
@@ -221,6 +236,14 @@ fn order_name(k: f64) -> String {
     format!("{}×", crate::output::svg::format_number(k))
 }
 
+/// Name of an API 684 mark in CSV (its JSON name).
+fn not_critical_name(n: NotCritical) -> String {
+    serde_json::to_value(n)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
 /// CSV text from rows written with the csv crate (the finite-element files' format).
 fn csv_text(rows: impl IntoIterator<Item = Vec<String>>) -> String {
     let mut w = super::atomic::csv_writer();
@@ -282,6 +305,7 @@ pub fn critical_csv(c: &CampbellResult) -> String {
             "whirl",
             "kind",
             "log_dec",
+            "not_critical",
         ]
         .map(String::from)
         .to_vec();
@@ -294,6 +318,7 @@ pub fn critical_csv(c: &CampbellResult) -> String {
                 whirl_name(k.whirl).into(),
                 kind_name(k.kind).into(),
                 k.log_dec.to_string(),
+                k.not_critical.map_or(String::new(), not_critical_name),
             ]
         });
         return csv_text(std::iter::once(header).chain(rows));

@@ -15,7 +15,7 @@ use rayon::prelude::*;
 
 use super::sweep::Sweep;
 use super::tracking::{log_dec, mac};
-use super::types::{BladeCrossing, CampbellOptions, CriticalSpeed, Track};
+use super::types::{BladeCrossing, CampbellOptions, CriticalSpeed, NotCritical, Track};
 use crate::analysis::modal::{Frame, Mode};
 use crate::error::Result;
 
@@ -148,6 +148,12 @@ pub(super) fn crossings(
                     log_dec(m.eigenvalue_re, f)
                 } else {
                     m.log_dec
+                },
+                // The API 684 marks are those of a lateral analysis of a finite-element rotor.
+                not_critical: if frames {
+                    None
+                } else {
+                    NotCritical::of(m.kind, m.log_dec)
                 },
                 blades,
             })

@@ -120,9 +120,47 @@ pub struct CriticalSpeed {
     pub kind: ModeKind,
     /// Logarithmic decrement at the crossing (with blades: per cycle in `frame`).
     pub log_dec: f64,
+    /// Why a crossing of a finite-element rotor is no critical speed in the API 684 sense
+    /// (heavily damped, or a mode unbalance does not excite); `None`: a critical speed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub not_critical: Option<NotCritical>,
     /// What a crossing of a rotor with blade stages adds (frame, engine-order match).
     #[serde(flatten)]
     pub blades: Option<BladeCrossing>,
+}
+
+/// Why a crossing is not a critical speed (API 684 convention).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NotCritical {
+    /// Amplification factor 1/(2ζ) below 2.5 (log dec above π/√6 ≈ 1.28): API 684 treats
+    /// the mode as critically damped, with no separation margin required.
+    HeavilyDamped,
+    /// A torsional or axial mode: the lateral force of an unbalance does not drive it.
+    NotExcitedByUnbalance,
+}
+
+/// Amplification factor below which API 684 calls a mode critically damped.
+pub const API684_MIN_AF: f64 = 2.5;
+
+impl NotCritical {
+    /// The API 684 verdict on a crossing of `kind` with logarithmic decrement `log_dec`.
+    pub fn of(kind: ModeKind, log_dec: f64) -> Option<NotCritical> {
+        if matches!(kind, ModeKind::Torsional | ModeKind::Axial) {
+            return Some(NotCritical::NotExcitedByUnbalance);
+        }
+        // ζ from δ = 2πζ/√(1−ζ²); AF = 1/(2ζ) is the half-power estimate at light damping.
+        let zeta = log_dec / (4.0 * std::f64::consts::PI.powi(2) + log_dec * log_dec).sqrt();
+        (zeta > 0.0 && 1.0 / (2.0 * zeta) < API684_MIN_AF).then_some(NotCritical::HeavilyDamped)
+    }
+
+    /// Short text for tables.
+    pub fn text(self) -> &'static str {
+        match self {
+            NotCritical::HeavilyDamped => "heavily damped (AF < 2.5)",
+            NotCritical::NotExcitedByUnbalance => "not excited by unbalance (torsional/axial)",
+        }
+    }
 }
 
 /// The blade view of a [`CriticalSpeed`].
@@ -211,5 +249,28 @@ impl Serialize for CampbellResult {
                 .map(|_| self.disk_critical_speeds.as_slice()),
         }
         .serialize(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn api684_damping_threshold_is_af_2_5() {
+        // AF = 1/(2ζ) = 2.5 at ζ = 0.2, i.e. δ = 2π·0.2/√(1 − 0.04) = π/√6 ≈ 1.28255.
+        let d = std::f64::consts::PI / 6f64.sqrt();
+        assert_eq!(NotCritical::of(ModeKind::Lateral, 0.999 * d), None);
+        assert_eq!(
+            NotCritical::of(ModeKind::Lateral, 1.001 * d),
+            Some(NotCritical::HeavilyDamped)
+        );
+        assert_eq!(NotCritical::of(ModeKind::Lateral, 0.0), None);
+        for k in [ModeKind::Torsional, ModeKind::Axial] {
+            assert_eq!(
+                NotCritical::of(k, 0.1),
+                Some(NotCritical::NotExcitedByUnbalance)
+            );
+        }
     }
 }

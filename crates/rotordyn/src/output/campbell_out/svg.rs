@@ -1,7 +1,7 @@
 //! The Campbell diagram as SVG: frequencies and order lines against speed, critical speeds
 //! marked; a finite-element rotor's tracks styled by whirl, a bladed rotor's by track.
 
-use crate::analysis::campbell::CampbellResult;
+use crate::analysis::campbell::{CampbellResult, CriticalSpeed};
 use crate::analysis::modal::{Frame, ModeKind, Whirl};
 use crate::output::svg::{palette, Chart, Marker, Series, Stroke, Style};
 use crate::units::{self, rad_s_to_rpm};
@@ -116,16 +116,24 @@ fn fe_svg(c: &CampbellResult, orders: &[f64], speed_unit: SpeedAxis) -> String {
             .collect();
         chart.push(Series::new(name, pts, style.in_legend(first)));
     }
-    let crit = c
+    let at = |s: &CriticalSpeed| (u(s.speed_rad_s), s.order * u(s.speed_rad_s));
+    let (listed, marked): (Vec<&CriticalSpeed>, Vec<&CriticalSpeed>) = c
         .critical_speeds
         .iter()
-        .map(|s| (u(s.speed_rad_s), s.order * u(s.speed_rad_s)))
-        .collect();
+        .partition(|s| s.not_critical.is_none());
     chart.push(Series::new(
         "critical speed",
-        crit,
+        listed.iter().map(|s| at(s)).collect(),
         Style::markers("#000000", Marker::Circle),
     ));
+    // Crossings API 684 does not count (heavily damped, or not excited by unbalance).
+    if !marked.is_empty() {
+        chart.push(Series::new(
+            "not critical (API 684)",
+            marked.iter().map(|s| at(s)).collect(),
+            Style::markers("#888888", Marker::Cross),
+        ));
+    }
     // Disk critical speeds: a backward wave at zero frequency, marked on the speed axis.
     let disk: Vec<(f64, f64)> = c
         .disk_critical_speeds
@@ -211,7 +219,7 @@ fn bladed_svg(c: &CampbellResult, orders: &[f64]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::campbell::{campbell, CampbellOptions, CriticalSpeed, Track};
+    use crate::analysis::campbell::{campbell, CampbellOptions, Track};
     use crate::assembly::RotorSystem;
     use crate::model::examples;
     use crate::output::svg::tests::check_xml;
@@ -250,6 +258,7 @@ mod tests {
                 whirl: Whirl::Forward,
                 kind: ModeKind::Lateral,
                 log_dec: 0.0,
+                not_critical: None,
                 blades: None,
             }],
         }
