@@ -40,6 +40,23 @@ fn opts(n: usize, orders: &[f64]) -> CampbellOptions {
     }
 }
 
+/// Asserts that the tracks of `coarse` (a grid whose speeds are all in `fine`'s) have at
+/// each of its speeds the frequency of the same track of `fine`.
+fn same_tracks_at_the_coarse_speeds(fine: &CampbellResult, coarse: &CampbellResult) {
+    for (t, (a, b)) in fine.modes.iter().zip(&coarse.modes).enumerate() {
+        for (i, &w) in coarse.speeds_rad_s.iter().enumerate() {
+            let j = fine
+                .speeds_rad_s
+                .iter()
+                .position(|&x| (x - w).abs() < 1e-9 * w.max(1.0))
+                .unwrap();
+            let (x, y) = (a.damped_frequency_rad_s[j], b.damped_frequency_rad_s[i]);
+            // The same modal solve at the same speed: equal unless the tracks differ.
+            assert!((x - y).abs() <= 1e-9 * x, "track {t} at {w}: {x} vs {y}");
+        }
+    }
+}
+
 #[test]
 fn tracks_stay_continuous_and_keep_their_labels_through_the_brsb_veering() {
     let sys = brsb();
@@ -116,17 +133,7 @@ fn subdivision_recovers_the_fine_grid_tracks_from_a_coarse_grid() {
     let f = run(&sys, &fine, &opts(12, &[1.0]));
     let c = run(&sys, &coarse, &opts(12, &[1.0]));
     assert!(!c.subdivision_speeds_rad_s.is_empty());
-    for (t, (a, b)) in f.modes.iter().zip(&c.modes).enumerate() {
-        for (i, &w) in coarse.iter().enumerate() {
-            let j = fine
-                .iter()
-                .position(|&x| (x - w).abs() < 1e-9 * w.max(1.0))
-                .unwrap();
-            let (x, y) = (a.damped_frequency_rad_s[j], b.damped_frequency_rad_s[i]);
-            // The same modal solve at the same speed: equal unless the tracks differ.
-            assert!((x - y).abs() <= 1e-9 * x, "track {t} at {w}: {x} vs {y}");
-        }
-    }
+    same_tracks_at_the_coarse_speeds(&f, &c);
     // Without subdivision the 4000 rpm steps across the veering are ambiguous.
     let none = CampbellOptions {
         max_subdivisions: Some(0),
@@ -321,17 +328,7 @@ fn finite_element_subdivision_is_opt_in_and_recovers_the_fine_grid_tracks() {
     let f = campbell(&sys, &fe_opts(fine.clone()), &|| {}).unwrap();
     assert!(!s.subdivision_speeds_rad_s.is_empty(), "{:?}", s.notes);
     assert!(s.notes.iter().any(|n| n.contains("extra speeds")));
-    for (t, (a, b)) in f.modes.iter().zip(&s.modes).enumerate() {
-        for (i, &w) in coarse.iter().enumerate() {
-            let j = fine
-                .iter()
-                .position(|&x| (x - w).abs() < 1e-9 * w.max(1.0))
-                .unwrap();
-            let (x, y) = (a.damped_frequency_rad_s[j], b.damped_frequency_rad_s[i]);
-            // The same modal solve at the same speed: equal unless the tracks differ.
-            assert!((x - y).abs() <= 1e-9 * x, "track {t} at {w}: {x} vs {y}");
-        }
-    }
+    same_tracks_at_the_coarse_speeds(&f, &s);
 }
 
 #[test]
