@@ -4,7 +4,6 @@ use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::{self, CampbellOptions, ModalOptions, UcsOptions};
-use rotordyn::assembly::Rotor;
 use rotordyn::model::examples;
 use rotordyn::output::campbell_out::{campbell_table, write_campbell_files};
 use rotordyn::output::{csv_out, modal_out, plots, table};
@@ -12,38 +11,6 @@ use rotordyn::units;
 
 use crate::io::{load, out_dir, print_json, progress, write};
 use crate::OutputArgs;
-
-/// Built-in example: modal table at 4000 rpm and a Campbell diagram to 6000 rpm.
-pub fn demo(out: &Path) -> Result<()> {
-    let model = examples::friswell_5_9_1(6);
-    let rotor = Rotor::assemble(&model)?;
-    let sys = rotor.fe_for("demo")?;
-    outln!("{} — {} DOFs\n", model.name, sys.n());
-    let r = analysis::modal(
-        &rotor,
-        &ModalOptions {
-            n_modes: Some(8),
-            ..Default::default()
-        }
-        .at(units::rpm_to_rad_s(4000.0)),
-    )?;
-    outln!("{}", table::modal_table(&r));
-    let opts = CampbellOptions {
-        speeds_rad_s: units::linspace(0.0, units::rpm_to_rad_s(6000.0), 61),
-        n_modes: 6,
-        ..Default::default()
-    };
-    let c = analysis::campbell(&rotor, &opts, &|| {})?;
-    outln!("{}", campbell_table(&c));
-    out_dir(out)?;
-    modal_out::write_modal_files(out, &r, &rotor)?;
-    write_campbell_files(out, &c, &opts.orders)?;
-    outln!(
-        "Campbell diagram, mode shapes and CSV files written to {}",
-        out.display()
-    );
-    Ok(())
-}
 
 /// Writes a built-in example model.
 pub fn example(name: &str, output: Option<&Path>) -> Result<()> {

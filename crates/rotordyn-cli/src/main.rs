@@ -18,6 +18,7 @@ macro_rules! outln {
 }
 
 mod cmd_blade;
+mod cmd_demo;
 mod cmd_hb;
 mod cmd_stability;
 mod cmd_static;
@@ -55,7 +56,8 @@ pub struct OutputArgs {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run the built-in example (Friswell 5.9.1 rotor): modal table and Campbell diagram.
+    /// Run the built-in example (the seed paper's bladed rotor with squeeze-film dampers):
+    /// coupled modes, Campbell diagram and a transient orbit.
     Demo {
         /// Directory for the plots and CSV files.
         #[arg(long, value_name = "DIR", default_value = "rotordyn-demo")]
@@ -157,7 +159,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     run_record::handle_interrupt();
     let result = match cli.command {
-        Command::Demo { out } => commands::demo(&out),
+        Command::Demo { out } => cmd_demo::run(&out),
         Command::Example { name, output } => commands::example(&name, output.as_deref()),
         Command::Check { model, json } => commands::check(&model, json),
         Command::Modal {

@@ -399,9 +399,27 @@ fn error_exits() {
 fn demo_and_example() {
     let d = temp_dir("demo");
     let out = d.join("demo");
-    ok(&["demo", "--out", &out.display().to_string()]);
+    let text = ok(&["demo", "--out", &out.display().to_string()]);
     assert_svg(&out.join("campbell.svg"));
     assert_csv(&out.join("campbell.csv"));
+    // The seed's system: blade and coupled modes, and a transient orbit at an SFD station.
+    assert!(text.contains("blade") && text.contains("coupled"), "{text}");
+    assert_svg(&out.join("orbit_station_1_bearing.svg"));
+    assert_csv(&out.join("time_histories.csv"));
+    // The model it ran is left beside the results, and the manifest lists every file.
+    let model = out.join("brsb.toml").display().to_string();
+    assert!(ok(&["check", &model]).contains("valid"));
+    let manifest: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let files = manifest["files"].as_array().unwrap();
+    for f in [
+        "brsb.toml",
+        "campbell.svg",
+        "modes.csv",
+        "orbit_station_2_disk.svg",
+    ] {
+        assert!(files.iter().any(|v| v == f), "{f} not in {files:?}");
+    }
 
     let text = ok(&["example", "friswell"]);
     let f = d.join("friswell.toml");
