@@ -5,9 +5,9 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::hb::{
-    continue_speed, ContinuationOptions, FeExcitation, FeHb, HbForce, HbOptions,
+    continue_speed, switch_period_doubling, BifurcationKind, Branch, ContinuationOptions,
+    FeExcitation, FeHb, HbOptions,
 };
-use rotordyn::assembly::Dof;
 use rotordyn::output::hb_out;
 use rotordyn::units;
 
@@ -64,6 +64,11 @@ pub struct HbArgs {
     /// Stop the continuation after this many points.
     #[arg(long, default_value_t = 5000)]
     max_points: usize,
+    /// At each located period doubling, switch onto the period-2ν branch (ν and H doubled)
+    /// and continue it over the speed range (JSON `period_doubling_branches`; with --out the
+    /// files of each in DIR/period_doubling_N/).
+    #[arg(long)]
+    switch_pd: bool,
     #[command(flatten)]
     output: OutputArgs,
 }
@@ -99,36 +104,7 @@ fn speeds(text: &str) -> Result<(f64, f64, usize)> {
     Ok((from, to, count))
 }
 
-/// Parses `--force NODE:DOF:AMPLITUDE[:ORDER[:PHASE_DEG]]`.
-fn force(text: &str) -> Result<HbForce> {
-    const ARG: &str = "--force";
-    let p: Vec<&str> = text.split(':').collect();
-    if !(3..=5).contains(&p.len()) {
-        bail!("{ARG} '{text}': expected NODE:DOF:AMPLITUDE[:ORDER[:PHASE_DEG]], e.g. 3:y:100:1:0");
-    }
-    let d = p[1].trim().to_ascii_lowercase();
-    let dof = Dof::ALL
-        .into_iter()
-        .find(|x| x.name() == d)
-        .with_context(|| format!("{ARG} '{text}': DOF '{d}' is not one of x, y, z, rx, ry, rz"))?;
-    let order = match p.get(3) {
-        Some(s) => crate::parse::number(s, ARG, text, "ORDER")?,
-        None => 1.0,
-    };
-    if order < 0.0 {
-        bail!("{ARG} '{text}': ORDER must be ≥ 0 (a multiple of the speed)");
-    }
-    Ok(HbForce {
-        node: crate::parse::node(p[0], ARG, text)?,
-        dof,
-        amplitude: crate::parse::number(p[2], ARG, text, "AMPLITUDE")?,
-        order,
-        phase_deg: match p.get(4) {
-            Some(s) => crate::parse::number(s, ARG, text, "PHASE_DEG")?,
-            None => 0.0,
-        },
-    })
-}
+use crate::parse::parse_order_force as force;
 
 /// Runs the subcommand.
 pub fn run(a: &HbArgs) -> Result<()> {
@@ -181,18 +157,78 @@ pub fn run(a: &HbArgs) -> Result<()> {
         max_points: a.max_points,
         locate: true,
     };
+    if a.switch_pd && a.no_stability {
+        bail!("--switch-pd needs the Floquet multipliers that find the period doublings: drop --no-stability");
+    }
     let branch = continue_speed(&hbs, &opts, &cont)?;
     for w in &branch.warnings {
         eprintln!("warning: {w}");
     }
+    let mut switched = vec![];
+    if a.switch_pd {
+        let pds: Vec<_> = branch
+            .bifurcations
+            .iter()
+            .filter(|f| f.kind == BifurcationKind::PeriodDoubling && f.located)
+            .collect();
+        if pds.is_empty() {
+            eprintln!("warning: --switch-pd: no located period doubling on the branch");
+        }
+        for pd in pds {
+            // A period-2 bubble joins two doublings: the branch from the first already ends
+            // (a branch point of its own) at the second.
+            let w = pd.speed_rad_s;
+            let seen = switched.iter().find(|(_, b): &&(f64, Branch)| {
+                b.bifurcations.iter().any(|f| {
+                    f.kind == BifurcationKind::BranchPoint && (f.speed_rad_s - w).abs() <= 1e-4 * w
+                })
+            });
+            if let Some((from, _)) = seen {
+                eprintln!(
+                    "note: --switch-pd: the period-2 branch from {from:.6} rad/s ends at the period doubling at {w:.6} rad/s; not switched again"
+                );
+                continue;
+            }
+            let b = switch_period_doubling(&hbs, &opts, pd, &cont)
+                .with_context(|| format!("--switch-pd at {w:.6} rad/s"))?;
+            switched.push((w, b));
+        }
+    }
     if a.output.json {
-        print_json(&hb_out::hb_json(&branch))?;
+        let mut doc = serde_json::to_value(hb_out::hb_json(&branch))?;
+        if a.switch_pd {
+            doc["period_doubling_branches"] = switched
+                .iter()
+                .map(|(w, b)| {
+                    let mut v = serde_json::to_value(hb_out::hb_json(b))?;
+                    v["from_speed_rad_s"] = (*w).into();
+                    v["subharmonic"] = b.subharmonic.into();
+                    v["harmonics"] = b.harmonics.into();
+                    Ok(v)
+                })
+                .collect::<Result<Vec<_>>>()?
+                .into();
+        }
+        print_json(&doc)?;
     } else {
         out!("{}", hb_out::hb_table(&branch));
+        for (w, b) in &switched {
+            out!(
+                "\nPeriod-{} branch from the period doubling at {w:.6} rad/s ({:.2} rpm):\n{}",
+                b.subharmonic,
+                units::rad_s_to_rpm(*w),
+                hb_out::hb_table(b)
+            );
+        }
     }
     if let Some(dir) = &a.output.out {
         out_dir(dir)?;
         hb_out::write_hb(dir, &branch)?;
+        for (i, (_, b)) in switched.iter().enumerate() {
+            let sub = dir.join(format!("period_doubling_{}", i + 1));
+            out_dir(&sub)?;
+            hb_out::write_hb(&sub, b)?;
+        }
     }
     Ok(())
 }
@@ -200,6 +236,7 @@ pub fn run(a: &HbArgs) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rotordyn::assembly::Dof;
 
     #[test]
     fn speeds_and_forces_parse() {

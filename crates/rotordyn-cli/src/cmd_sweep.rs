@@ -41,6 +41,10 @@ pub struct SweepArgs {
     /// Gravity along −y.
     #[arg(long)]
     gravity: bool,
+    /// Harmonic force NODE:DOF:AMPLITUDE[:ORDER[:PHASE_DEG]]: A cos(r Ω t + φ) at order r of the
+    /// speed (default r = 1), as for `hb` (repeatable).
+    #[arg(long = "force", value_name = "NODE:DOF:A:ORDER:DEG")]
+    forces: Vec<String>,
     /// Skip the largest Lyapunov exponent (halves the work; non-periodic points are then
     /// reported quasi-periodic).
     #[arg(long)]
@@ -155,6 +159,11 @@ pub fn run(a: &SweepArgs) -> Result<()> {
             .map(|u| crate::parse::parse_unbalance(u))
             .collect::<Result<_>>()?,
         gravity: a.gravity,
+        forces: a
+            .forces
+            .iter()
+            .map(|f| crate::parse::parse_order_force(f))
+            .collect::<Result<_>>()?,
         lyapunov: !a.no_lyapunov,
         chunk: a.chunk,
         ..Default::default()

@@ -2,6 +2,7 @@
 //! node DOFs, harmonic forces), each error naming the option, the value and what is allowed.
 
 use anyhow::{bail, Context, Result};
+use rotordyn::analysis::hb::HbForce;
 use rotordyn::analysis::unbalance::Unbalance;
 use rotordyn::assembly::Dof;
 use rotordyn::error::show_number;
@@ -173,6 +174,45 @@ pub fn parse_harmonic(text: &str) -> Result<HarmonicForce> {
         dof: dof(p[1], ARG, text)?,
         amplitude,
         frequency_rad_s,
+        phase_deg: match p.get(4) {
+            Some(s) => number(s, ARG, text, "PHASE_DEG")?,
+            None => 0.0,
+        },
+    })
+}
+
+/// Parses `--force NODE:DOF:AMPLITUDE[:ORDER[:PHASE_DEG]]` of `hb` and `sweep`: A cos(rΩt + φ)
+/// at order r of the speed.
+pub fn parse_order_force(text: &str) -> Result<HbForce> {
+    const ARG: &str = "--force";
+    let p: Vec<&str> = text.split(':').collect();
+    if !(3..=5).contains(&p.len()) {
+        bail!("{ARG} '{text}': expected NODE:DOF:AMPLITUDE[:ORDER[:PHASE_DEG]], e.g. 3:y:100:1:0");
+    }
+    let d = p[1].trim().to_ascii_lowercase();
+    let dof = Dof::ALL
+        .into_iter()
+        .find(|x| x.name() == d)
+        .with_context(|| format!("{ARG} '{text}': DOF '{d}' is not one of x, y, z, rx, ry, rz"))?;
+    let order = match p.get(3) {
+        Some(s) => number(s, ARG, text, "ORDER")?,
+        None => 1.0,
+    };
+    if !(0.0..=1000.0).contains(&order) {
+        bail!("{ARG} '{text}': ORDER must be 0 to 1000 (a multiple of the speed)");
+    }
+    let amplitude = number(p[2], ARG, text, "AMPLITUDE")?;
+    if amplitude.abs() > MAX_FORCE {
+        bail!(
+            "{ARG} '{text}': AMPLITUDE {} must be at most {MAX_FORCE:e} N in size",
+            show_number(amplitude)
+        );
+    }
+    Ok(HbForce {
+        node: node(p[0], ARG, text)?,
+        dof,
+        amplitude,
+        order,
         phase_deg: match p.get(4) {
             Some(s) => number(s, ARG, text, "PHASE_DEG")?,
             None => 0.0,

@@ -272,3 +272,69 @@ fn sfd_rotor_under_gravity_and_errors() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn switch_pd_follows_the_period_two_bubble() {
+    let model = repo()
+        .join("tests/data/period_doubling.toml")
+        .display()
+        .to_string();
+    let args = [
+        "hb",
+        &model,
+        "--speeds",
+        "1.4:2.6rad/s:60",
+        "--force",
+        "0:x:1e-3",
+        "--harmonics",
+        "8",
+        "--switch-pd",
+    ];
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    let v: Value = serde_json::from_str(&ok(&with_json)).unwrap();
+    let pd: Vec<f64> = v["bifurcations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|b| b["kind"] == "period_doubling")
+        .map(|b| b["speed_rad_s"].as_f64().unwrap())
+        .collect();
+    assert_eq!(pd.len(), 2, "{pd:?}");
+    // One branch: the bubble from the first doubling ends at the second (not switched twice).
+    let br = v["period_doubling_branches"].as_array().unwrap();
+    assert_eq!(br.len(), 1);
+    assert_eq!(br[0]["subharmonic"], 2);
+    assert_eq!(br[0]["harmonics"], 16);
+    assert_eq!(br[0]["from_speed_rad_s"].as_f64().unwrap(), pd[0]);
+    let pts = br[0]["points"].as_array().unwrap();
+    assert_eq!(pts[0]["speed_rad_s"].as_f64().unwrap(), pd[0]);
+    assert!(pts.iter().all(|p| p["residual"].as_f64().unwrap() < 1e-9));
+    let ends: Vec<f64> = br[0]["bifurcations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|b| b["kind"] == "branch_point")
+        .map(|b| b["speed_rad_s"].as_f64().unwrap())
+        .collect();
+    assert_eq!(ends.len(), 1, "{ends:?}");
+    assert!((ends[0] - pd[1]).abs() < 1e-5, "{ends:?} vs {}", pd[1]);
+    // Files of the switched branch in their own directory.
+    let dir = temp_dir("switch");
+    let d = dir.display().to_string();
+    let mut with_out = args.to_vec();
+    with_out.extend(["--out", &d]);
+    ok(&with_out);
+    for f in [
+        "hb_branch.csv",
+        "period_doubling_1/hb_branch.csv",
+        "period_doubling_1/hb_node_0.svg",
+    ] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    assert!(!dir.join("period_doubling_2").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut bad = args.to_vec();
+    bad.push("--no-stability");
+    fails(&bad, "--switch-pd needs the Floquet multipliers");
+}

@@ -61,6 +61,8 @@ pub struct SweepOptions {
     pub unbalances: Vec<Unbalance>,
     /// Gravity along −y.
     pub gravity: bool,
+    /// Harmonic forces A cos(rΩt + φ) at an order r of the speed (as `hb --force`).
+    pub forces: Vec<crate::analysis::hb::HbForce>,
     /// Estimate the largest Lyapunov exponent at each speed (twice the integration).
     pub lyapunov: bool,
     /// Speeds per chunk (warm start within a chunk; 0: one chunk per direction).
@@ -81,6 +83,7 @@ impl Default for SweepOptions {
             nodes: vec![],
             unbalances: vec![],
             gravity: false,
+            forces: vec![],
             lyapunov: true,
             chunk: 8,
             classify: ClassifyOptions::default(),
@@ -267,7 +270,17 @@ pub fn sweep_point(
         method: opts.method,
         samples_per_rev: opts.samples_per_rev.max(8),
         unbalances: opts.unbalances.clone(),
-        harmonics: vec![],
+        harmonics: opts
+            .forces
+            .iter()
+            .map(|f| crate::model::loads::HarmonicForce {
+                node: f.node,
+                dof: f.dof,
+                amplitude: f.amplitude,
+                frequency_rad_s: f.order * w,
+                phase_deg: f.phase_deg,
+            })
+            .collect(),
         gravity: opts.gravity,
         nodes: opts.nodes.clone(),
         signals: vec![],

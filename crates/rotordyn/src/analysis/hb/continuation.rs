@@ -127,6 +127,10 @@ pub struct Bifurcation {
     pub located: bool,
     /// Orbits at the bifurcation.
     pub orbits: Vec<OrbitSummary>,
+    /// Harmonics of the nonlinear coordinates at the located point (block layout, as
+    /// [`HbPoint::coefficients`]; empty when interpolated).
+    #[serde(skip)]
+    pub coefficients: Vec<f64>,
 }
 
 /// A branch of periodic solutions.
@@ -463,8 +467,26 @@ fn linear_peak(prob: &mut Problem, from: f64, to: f64) -> f64 {
     best
 }
 
-/// The continuation.
-pub(crate) fn run(source: Source, opts: &HbOptions, cont: &ContinuationOptions) -> Result<Branch> {
+/// A given first point of a branch: a solution `x` at parameter `lambda` (not re-solved: it
+/// may sit at a bifurcation, where the Jacobian is singular) and the direction `direction`
+/// (n + 1 values, unscaled) the branch leaves it in; the branch stops after a point whose
+/// unknowns at `odd` point against the previous point's (it crossed back through zero there:
+/// a branch switched at a bifurcation rejoins the branch it left).
+pub(crate) struct Start {
+    pub x: Vec<f64>,
+    pub lambda: f64,
+    pub direction: Vec<f64>,
+    pub odd: Vec<usize>,
+}
+
+/// The continuation, from a solve at `cont.from` or from `start`; the branch ends where it
+/// leaves the range [from, to] at either end.
+pub(crate) fn run(
+    source: Source,
+    opts: &HbOptions,
+    cont: &ContinuationOptions,
+    given: Option<Start>,
+) -> Result<Branch> {
     let start = Instant::now();
     let (from, to) = (cont.from, cont.to);
     if !(from.is_finite() && to.is_finite() && from != to) {
@@ -486,11 +508,31 @@ pub(crate) fn run(source: Source, opts: &HbOptions, cont: &ContinuationOptions) 
     let dir = (to - from).signum();
     let mut prob = Problem::new(source, opts, from, span)?;
     let n = prob.dim();
-    let first = prob.newton_homotopy(&vec![0.0; n], from).map_err(|e| {
-        Error::Numerical(format!(
-            "harmonic balance: no solution found at the start of the range ({e}); start where the response is small"
-        ))
-    })?;
+    let switched = given.is_some();
+    let mut rejoined_at: Option<usize> = None;
+    let first = match &given {
+        None => prob.newton_homotopy(&vec![0.0; n], from).map_err(|e| {
+            Error::Numerical(format!(
+                "harmonic balance: no solution found at the start of the range ({e}); start where the response is small"
+            ))
+        })?,
+        Some(s) => {
+            if s.x.len() != n || s.direction.len() != n + 1 {
+                return Err(Error::Argument(format!(
+                    "harmonic balance: a start point with {} values for {n} unknowns",
+                    s.x.len()
+                )));
+            }
+            let (eval, prep) = prob.eval(&s.x, s.lambda, true)?;
+            super::problem::Solved {
+                x: s.x.clone(),
+                iterations: 0,
+                eval,
+                prep,
+            }
+        }
+    };
+    let lam0 = given.as_ref().map_or(from, |s| s.lambda);
     let basis = if opts.stability {
         Some(StabilityBasis::new(
             &first.prep.cond.linear,
@@ -513,15 +555,21 @@ pub(crate) fn run(source: Source, opts: &HbOptions, cont: &ContinuationOptions) 
         sc.sx = 1.0;
     }
     let mut y0 = first.x.clone();
-    y0.push(from);
-    let mut e = vec![0.0; n + 1];
-    e[n] = dir;
-    let (t0, det0) = tangent(&mut prob, &first.eval, &y0, &e, &sc)?;
+    y0.push(lam0);
+    let (t0, det0) = match &given {
+        None => {
+            let mut e = vec![0.0; n + 1];
+            e[n] = dir;
+            tangent(&mut prob, &first.eval, &y0, &e, &sc)?
+        }
+        // At a bifurcation the bordered determinant is 0: its sign is taken from the next point.
+        Some(s) => (s.direction.clone(), f64::NAN),
+    };
     let mut points = vec![finish(
         &mut prob,
         basis.as_ref(),
         &first.x,
-        from,
+        lam0,
         first.iterations,
         &first.eval,
         &first.prep,
@@ -644,13 +692,16 @@ pub(crate) fn run(source: Source, opts: &HbOptions, cont: &ContinuationOptions) 
                     prev.y[n]
                 )),
             }
-            if before_start {
+            if before_start && !switched {
                 warnings.push(format!(
                     "the branch turned back and left the range at its start ({from})"
                 ));
             }
             break;
         }
+        let rejoined = given.as_ref().is_some_and(|s| {
+            !s.odd.is_empty() && s.odd.iter().map(|&i| y[i] * prev.y[i]).sum::<f64>() < 0.0
+        });
         points.push(finish(
             &mut prob,
             basis.as_ref(),
@@ -666,6 +717,13 @@ pub(crate) fn run(source: Source, opts: &HbOptions, cont: &ContinuationOptions) 
             t,
             det_sign: det,
         });
+        if rejoined {
+            rejoined_at = Some(nodes.len() - 2);
+            warnings.push(format!(
+                "the switched branch crossed back through the branch it left near parameter {lam} (another bifurcation of that branch); stopped there"
+            ));
+            break;
+        }
         if it <= 3 {
             ds = (1.5 * ds).min(ds_max);
         } else if it >= 7 {
@@ -673,7 +731,19 @@ pub(crate) fn run(source: Source, opts: &HbOptions, cont: &ContinuationOptions) 
         }
     }
     sc.sx = sc.sx.max(norm2(&nodes.last().expect("one node").y[..n]));
-    let bifurcations = bifurcations(&mut prob, basis.as_ref(), &nodes, &points, &sc, cont.locate);
+    if switched && nodes.len() > 1 {
+        nodes[0].det_sign = nodes[1].det_sign;
+    }
+    let mut bifurcations =
+        bifurcations(&mut prob, basis.as_ref(), &nodes, &points, &sc, cont.locate);
+    if switched {
+        // The first segment starts at the bifurcation itself (a multiplier at +1 there).
+        bifurcations.retain(|b| b.after_point > 0);
+        // Where it crosses back through the branch it left, the pitchfork shows as a branch
+        // point; its turn there is no fold.
+        bifurcations
+            .retain(|b| !(Some(b.after_point) == rejoined_at && b.kind == BifurcationKind::Fold));
+    }
     Ok(Branch {
         harmonics: prob.h,
         subharmonic: prob.nu,
@@ -789,6 +859,7 @@ fn interpolated(
         after_point: i,
         located: false,
         orbits: pa.orbits.clone(),
+        coefficients: Vec::new(),
     }
 }
 
@@ -911,5 +982,6 @@ fn locate_one(
         after_point: 0,
         located: true,
         orbits: pt.orbits,
+        coefficients: pt.coefficients,
     })
 }

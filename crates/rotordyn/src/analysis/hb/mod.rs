@@ -23,12 +23,14 @@ mod hill;
 mod post;
 mod problem;
 mod residual;
+mod switch;
 mod system;
 
 pub use continuation::{Bifurcation, BifurcationKind, Branch, ContinuationOptions, HbPoint};
 pub use fe::{FeExcitation, FeHb, HbForce};
 pub use hill::Stability;
 pub use post::OrbitSummary;
+pub use switch::{doubled_options, embed_doubled, switch_period_doubling};
 pub use system::{DenseForce, DenseSystem, Excitation, HbSystem, LinearMatrices, OrbitPoint};
 
 use crate::error::{Error, Result};
@@ -151,7 +153,7 @@ pub fn continue_speed(
     opts: &HbOptions,
     cont: &ContinuationOptions,
 ) -> Result<Branch> {
-    continuation::run(problem::Source::Speed(sys), opts, cont)
+    continuation::run(problem::Source::Speed(sys), opts, cont, None)
 }
 
 /// A branch of periodic solutions at rotor speed `speed` over the parameter range of `cont`,
@@ -163,5 +165,10 @@ pub fn continue_parameter(
     opts: &HbOptions,
     cont: &ContinuationOptions,
 ) -> Result<Branch> {
-    continuation::run(problem::Source::Parameter { speed, build }, opts, cont)
+    continuation::run(
+        problem::Source::Parameter { speed, build },
+        opts,
+        cont,
+        None,
+    )
 }
