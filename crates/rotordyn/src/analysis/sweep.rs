@@ -108,6 +108,33 @@ pub struct OrbitPoint {
     pub poincare_x_m: Vec<f64>,
     /// y at each revolution, m.
     pub poincare_y_m: Vec<f64>,
+    /// Spectrum of x over the sampled revolutions, 0-peak, m: bin k at order k/revs of the
+    /// speed (rectangular window over a whole number of revolutions, so the orders k/revs
+    /// fall on bins), up to order [`WATERFALL_MAX_ORDER`] (bin 0: |mean|).
+    #[serde(default)]
+    pub spectrum_x_0pk_m: Vec<f64>,
+    /// Spectrum of y, as `spectrum_x_0pk_m`.
+    #[serde(default)]
+    pub spectrum_y_0pk_m: Vec<f64>,
+}
+
+/// Highest order of the speed kept in the per-point spectra (the waterfall).
+pub const WATERFALL_MAX_ORDER: f64 = 8.0;
+
+impl OrbitPoint {
+    /// 0-peak amplitude of x and y at `order` of the speed (the nearest spectrum bin), m;
+    /// `revs` the sampled revolutions.
+    pub fn order_amplitude(&self, order: f64, revs: usize) -> Option<(f64, f64)> {
+        let k = (order * revs as f64).round();
+        if k < 0.0 {
+            return None;
+        }
+        let k = k as usize;
+        Some((
+            *self.spectrum_x_0pk_m.get(k)?,
+            *self.spectrum_y_0pk_m.get(k)?,
+        ))
+    }
 }
 
 /// The steady response at one speed of one sweep.
@@ -131,6 +158,9 @@ pub struct SweepPoint {
     pub lyapunov_per_rev: Option<f64>,
     /// Recorded orbits.
     pub orbits: Vec<OrbitPoint>,
+    /// Revolutions of the sampled window (the spectra's bin k is at order k/revs).
+    #[serde(default)]
+    pub revs: usize,
     /// Whether the point started from its chunk neighbour's final state.
     pub warm_start: bool,
     /// Final displacements (the next speed's start).
@@ -349,6 +379,10 @@ pub fn sweep_point(
             .zip(&ys)
             .map(|(x, y)| x.hypot(*y))
             .fold(0.0, f64::max);
+        let (spectrum_x_0pk_m, spectrum_y_0pk_m) = (
+            window_spectrum(&xs, period / spr as f64, opts.revs)?,
+            window_spectrum(&ys, period / spr as f64, opts.revs)?,
+        );
         let px: Vec<f64> = (1..=opts.revs).map(|k| xs[k * spr - 1]).collect();
         let py: Vec<f64> = (1..=opts.revs).map(|k| ys[k * spr - 1]).collect();
         for (k, row) in poincare_rows.iter_mut().enumerate() {
@@ -362,6 +396,8 @@ pub fn sweep_point(
             y_0pk_m: half(&ys),
             poincare_x_m: px,
             poincare_y_m: py,
+            spectrum_x_0pk_m,
+            spectrum_y_0pk_m,
         });
     }
     if let Some(bad) = orbits.iter().find(|o| !o.radius_max_m.is_finite()) {
@@ -433,10 +469,20 @@ pub fn sweep_point(
         lyapunov_per_s: lyap,
         lyapunov_per_rev: lyap.map(|l| l * period),
         orbits,
+        revs: opts.revs,
         warm_start,
         final_q: fq,
         final_v: fv,
     })
+}
+
+/// The 0-peak spectrum of a window of `revs` revolutions sampled every `dt`, up to order
+/// [`WATERFALL_MAX_ORDER`] (rectangular window: exact for every order k/revs of a periodic
+/// response; other content leaks).
+fn window_spectrum(record: &[f64], dt: f64, revs: usize) -> Result<Vec<f64>> {
+    let s = super::signal::spectrum(record, dt, super::signal::Window::Rectangular)?;
+    let keep = ((WATERFALL_MAX_ORDER * revs as f64) as usize + 1).min(s.amplitude_0pk.len());
+    Ok(s.amplitude_0pk[..keep].to_vec())
 }
 
 /// Per-component scale of the state [q, v] for the Lyapunov norm: each coordinate's motion

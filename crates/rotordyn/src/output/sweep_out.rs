@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::analysis::sweep::{Direction, ResponseClass, SweepPoint};
 use crate::error::{Error, Result};
-use crate::output::svg::{palette, Chart, Marker, Series, Style};
+use crate::output::svg::{palette, Chart, Marker, Series, Stroke, Style};
 use crate::output::table;
 
 /// Folder of the per-point files inside an output directory.
@@ -96,7 +96,26 @@ pub struct PointSummary {
     pub lyapunov_per_s: Option<f64>,
     /// Largest distance of each recorded node from its undeflected position, m.
     pub radius_max_m: Vec<f64>,
+    /// 0-peak amplitudes at ½×, 1× and 2× the speed per recorded node, from the spectrum
+    /// of the sampled window (the waterfall).
+    pub orders: Vec<OrderAmplitudes>,
 }
+
+/// The amplitudes of one node at a few orders of the speed.
+#[derive(Debug, Clone, Serialize)]
+pub struct OrderAmplitudes {
+    /// Node.
+    pub node: usize,
+    /// Orders of the speed.
+    pub order: Vec<f64>,
+    /// 0-peak amplitude of x at each order, m.
+    pub x_0pk_m: Vec<f64>,
+    /// 0-peak amplitude of y at each order, m.
+    pub y_0pk_m: Vec<f64>,
+}
+
+/// The orders of the JSON summary.
+const SUMMARY_ORDERS: [f64; 3] = [0.5, 1.0, 2.0];
 
 /// The per-point summaries.
 pub fn summaries(points: &[SweepPoint]) -> Vec<PointSummary> {
@@ -110,6 +129,22 @@ pub fn summaries(points: &[SweepPoint]) -> Vec<PointSummary> {
             period: p.period,
             lyapunov_per_s: p.lyapunov_per_s,
             radius_max_m: p.orbits.iter().map(|o| o.radius_max_m).collect(),
+            orders: p
+                .orbits
+                .iter()
+                .map(|o| {
+                    let a: Vec<(f64, f64)> = SUMMARY_ORDERS
+                        .iter()
+                        .map(|&k| o.order_amplitude(k, p.revs).unwrap_or((f64::NAN, f64::NAN)))
+                        .collect();
+                    OrderAmplitudes {
+                        node: o.node,
+                        order: SUMMARY_ORDERS.to_vec(),
+                        x_0pk_m: a.iter().map(|v| v.0).collect(),
+                        y_0pk_m: a.iter().map(|v| v.1).collect(),
+                    }
+                })
+                .collect(),
         })
         .collect()
 }
@@ -232,8 +267,122 @@ pub fn bifurcation_svg(points: &[SweepPoint], channel: usize) -> String {
     chart.to_svg()
 }
 
-/// Writes the merged files of `points` into `out`: sweep.csv, bifurcation.csv and one
-/// bifurcation SVG per recorded node (temporary names, renamed when complete).
+/// `waterfall.csv`: the spectrum of the sampled window of every point, node and direction
+/// (x, y), one row per bin: order of the speed, frequency, 0-peak amplitude.
+pub fn waterfall_csv(points: &[SweepPoint]) -> String {
+    let mut s = String::from(
+        "direction,speed_rad_s,speed_rpm,node,dof,order,frequency_hz,amplitude_0pk_m\n",
+    );
+    for p in points {
+        let step = 1.0 / p.revs.max(1) as f64;
+        let f1 = p.speed_rad_s / std::f64::consts::TAU;
+        for o in &p.orbits {
+            for (dof, spec) in [("x", &o.spectrum_x_0pk_m), ("y", &o.spectrum_y_0pk_m)] {
+                for (k, a) in spec.iter().enumerate() {
+                    let order = k as f64 * step;
+                    let _ = writeln!(
+                        s,
+                        "{},{},{},{},{dof},{order},{},{a}",
+                        p.direction.name(),
+                        p.speed_rad_s,
+                        p.speed_rpm,
+                        o.node,
+                        order * f1
+                    );
+                }
+            }
+        }
+    }
+    s
+}
+
+/// Waterfall of orbit `channel`, DOF x (`y` false) or y: the spectrum of each point's sampled
+/// window as a trace at its speed (frequency across, height ∝ 0-peak amplitude), with the
+/// ½×, 1× and 2× order lines; the up sweep (the down one when there is no up).
+pub fn waterfall_svg(points: &[SweepPoint], channel: usize, y: bool) -> String {
+    let dir = if points.iter().any(|p| p.direction == Direction::Up) {
+        Direction::Up
+    } else {
+        Direction::Down
+    };
+    let pts: Vec<&SweepPoint> = points
+        .iter()
+        .filter(|p| p.direction == dir && p.orbits.len() > channel)
+        .collect();
+    let label = pts
+        .first()
+        .map(|p| p.orbits[channel].label.clone())
+        .unwrap_or_default();
+    let spec = |p: &SweepPoint| {
+        let o = &p.orbits[channel];
+        if y {
+            o.spectrum_y_0pk_m.clone()
+        } else {
+            o.spectrum_x_0pk_m.clone()
+        }
+    };
+    let rpm: Vec<f64> = pts.iter().map(|p| p.speed_rpm).collect();
+    let (r0, r1) = (
+        rpm.iter().copied().fold(f64::INFINITY, f64::min),
+        rpm.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let (r0, r1) = if r0.is_finite() { (r0, r1) } else { (0.0, 1.0) };
+    let spacing = if rpm.len() > 1 {
+        ((r1 - r0) / (rpm.len() - 1) as f64).max(1e-9)
+    } else {
+        1.0
+    };
+    let top = pts
+        .iter()
+        .flat_map(|p| spec(p).into_iter().skip(1))
+        .fold(0.0f64, f64::max);
+    // The tallest peak spans four trace spacings.
+    let scale = if top > 0.0 { 4.0 * spacing / top } else { 0.0 };
+    let fmax = 3.0 * r1 / 60.0;
+    let mut c = Chart::new(
+        format!(
+            "Waterfall at {label}, {} (sweep {}, rectangular window over the sampled revolutions, 0-peak; tallest trace = {:.4e} m)",
+            if y { "y" } else { "x" },
+            dir.name(),
+            top
+        ),
+        "frequency [Hz]",
+        "rotor speed [rpm] (trace height ∝ amplitude)",
+    )
+    .with_x_range(0.0, fmax.max(1e-9))
+    .with_y_range(r0 - spacing, r1 + 5.0 * spacing)
+    .with_size(800, 600);
+    for (i, k) in [0.5, 1.0, 2.0].into_iter().enumerate() {
+        c.push(Series::new(
+            format!("{k}×"),
+            vec![(k * r0 / 60.0, r0), (k * r1 / 60.0, r1)],
+            Style::line(palette(i + 1))
+                .with_stroke(Stroke::Dashed)
+                .with_width(1.0),
+        ));
+    }
+    for (p, &w) in pts.iter().zip(&rpm) {
+        let f1 = p.speed_rad_s / std::f64::consts::TAU;
+        let step = 1.0 / p.revs.max(1) as f64;
+        let trace: Vec<(f64, f64)> = spec(p)
+            .iter()
+            .enumerate()
+            .skip(1)
+            .map(|(k, a)| (k as f64 * step * f1, w + scale * a))
+            .take_while(|(f, _)| *f <= fmax * 1.01)
+            .collect();
+        c.push(Series::new(
+            "",
+            trace,
+            Style::line(palette(0)).with_width(0.7).in_legend(false),
+        ));
+    }
+    c.to_svg()
+}
+
+/// Writes the merged files of `points` into `out`: sweep.csv, bifurcation.csv, waterfall.csv,
+/// and per recorded node a bifurcation SVG and x and y waterfall SVGs (temporary names,
+/// renamed when complete).
 pub fn write_merged(out: &Path, points: &[SweepPoint]) -> Result<()> {
     let put = |name: &str, text: &str| -> Result<()> {
         let path = out.join(name);
@@ -247,6 +396,7 @@ pub fn write_merged(out: &Path, points: &[SweepPoint]) -> Result<()> {
     };
     put("sweep.csv", &sweep_csv(points))?;
     put("bifurcation.csv", &bifurcation_csv(points))?;
+    put("waterfall.csv", &waterfall_csv(points))?;
     let n = points.first().map_or(0, |p| p.orbits.len());
     for c in 0..n {
         let node = points[0].orbits[c].node;
@@ -254,6 +404,12 @@ pub fn write_merged(out: &Path, points: &[SweepPoint]) -> Result<()> {
             &format!("bifurcation_node{node}.svg"),
             &bifurcation_svg(points, c),
         )?;
+        for (dof, y) in [("x", false), ("y", true)] {
+            put(
+                &format!("waterfall_node{node}_{dof}.svg"),
+                &waterfall_svg(points, c, y),
+            )?;
+        }
     }
     Ok(())
 }
