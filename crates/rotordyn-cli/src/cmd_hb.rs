@@ -189,9 +189,11 @@ pub fn run(a: &HbArgs) -> Result<()> {
                 );
                 continue;
             }
-            let b = switch_period_doubling(&hbs, &opts, pd, &cont)
-                .with_context(|| format!("--switch-pd at {w:.6} rad/s"))?;
-            switched.push((w, b));
+            match switch_period_doubling(&hbs, &opts, pd, &cont) {
+                Ok(b) => switched.push((w, b)),
+                // The period-ν branch stands; say why this switch gave nothing.
+                Err(e) => eprintln!("warning: --switch-pd at {w:.6} rad/s: {e}"),
+            }
         }
     }
     if a.output.json {
