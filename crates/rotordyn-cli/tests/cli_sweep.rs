@@ -182,7 +182,8 @@ fn waterfall_of_a_linear_rotor_peaks_at_1x_with_the_unbalance_response() {
     // 24 revolutions, so bin 24), with the synchronous amplitude. The window is a whole
     // number of revolutions and the response is periodic, so the rectangular window does
     // not leak: the difference is what is left of the transient after 400 revolutions and
-    // the integrator's error (rtol 1e-9), bounded by 1e-4 of the amplitude.
+    // the integrator's error (rtol 1e-9, global error a few 1e-9), bounded by 1e-6 of the
+    // amplitude.
     let csv = std::fs::read_to_string(out.join("waterfall.csv")).unwrap();
     let mut lines = csv.lines();
     assert_eq!(
@@ -220,7 +221,7 @@ fn waterfall_of_a_linear_rotor_peaks_at_1x_with_the_unbalance_response() {
             let err = (a - want).abs() / want;
             eprintln!("{rpm} rpm {dof}: peak at order {order} ({f:.3} Hz) {a:.6e} m, unbalance {want:.6e} m: {err:.1e}");
             assert!((order - 1.0).abs() < 1e-12 && (f - rpm / 60.0).abs() < 1e-9 * f);
-            assert!(err < 1e-4, "{rpm} rpm {dof}: {a} vs {want}");
+            assert!(err < 1e-6, "{rpm} rpm {dof}: {a} vs {want}");
             // No 2×: a linear rotor under unbalance answers at 1× only.
             let two = bins.iter().find(|b| (b.0 - 2.0).abs() < 1e-12).unwrap().2;
             assert!(two < 1e-5 * a, "{two}");
@@ -229,7 +230,7 @@ fn waterfall_of_a_linear_rotor_peaks_at_1x_with_the_unbalance_response() {
         let ord = &pt["orders"][0];
         assert_eq!(ord["order"][1], 1.0);
         let jx = ord["x_0pk_m"][1].as_f64().unwrap();
-        assert!((jx - ux[i]).abs() < 1e-4 * ux[i]);
+        assert!((jx - ux[i]).abs() < 1e-6 * ux[i]);
     }
     for f in ["waterfall_node3_x.svg", "waterfall_node3_y.svg"] {
         let svg = std::fs::read_to_string(out.join(f)).unwrap();
