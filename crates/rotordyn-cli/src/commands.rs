@@ -21,8 +21,10 @@ pub fn example(name: &str, output: Option<&Path>) -> Result<()> {
         "compressor" => examples::ROSS_COMPRESSOR_TOML,
         "sfd" | "sfd_rotor" => examples::SFD_ROTOR_TOML,
         "duffing" => examples::DUFFING_TOML,
+        "period-doubling" | "period_doubling" => examples::PERIOD_DOUBLING_TOML,
         other => bail!(
-            "unknown example '{other}'; available: friswell, brsb, fan, compressor, sfd, duffing"
+            "unknown example '{other}'; available: friswell, brsb, fan, compressor, sfd, \
+             duffing, period-doubling"
         ),
     };
     match output {

@@ -65,9 +65,10 @@ enum Command {
     },
     /// Write a built-in example model file (friswell, brsb, fan: a flexible fan disk,
     /// compressor: ROSS's compressor in ROSS's file format, sfd: a rotor on squeeze-film
-    /// dampers, duffing: the Duffing oscillator).
+    /// dampers, duffing: the Duffing oscillator, period-doubling: a Helmholtz–Duffing
+    /// oscillator with two period doublings).
     Example {
-        /// Example name: friswell, brsb, fan, compressor, sfd, duffing.
+        /// Example name: friswell, brsb, fan, compressor, sfd, duffing, period-doubling.
         name: String,
         /// Output file (default: stdout).
         #[arg(short, long)]

@@ -273,3 +273,7 @@ pub const SFD_ROTOR_TOML: &str = include_str!("../../../../examples/sfd_rotor.to
 /// The Duffing oscillator μq̈ + cq̇ + κq + γq³ = P cos Ωt as a one-node (Jeffcott) model with a
 /// cubic spring, the harmonic-balance benchmark problem.
 pub const DUFFING_TOML: &str = include_str!("../../../../bench/nlvib/duffing.toml");
+
+/// A Helmholtz–Duffing oscillator (lengths in mm) with two period doublings near Ω = 1.91 and
+/// 2.08 rad/s, the period-doubling test problem of harmonic balance and sweeps.
+pub const PERIOD_DOUBLING_TOML: &str = include_str!("../../../../tests/data/period_doubling.toml");
