@@ -1,5 +1,6 @@
 //! Banded matrices of the uncoupled DOF blocks of a system, kept for a whole speed sweep:
-//! only the bearing entries are restamped at each speed. Nothing here is n×n.
+//! only the bearing entries are restamped at each speed (the stamping helpers here serve
+//! `reduced_cache` too). Nothing here is n×n.
 
 use faer::Mat;
 
@@ -57,6 +58,75 @@ pub(crate) fn band_blocks(sys: &RotorSystem, speeds: &[f64]) -> Vec<Vec<usize>> 
     blocks
 }
 
+/// Global index → position in the block `idx` (usize::MAX outside).
+pub(crate) fn block_positions(n: usize, idx: &[usize]) -> Vec<usize> {
+    let mut local = vec![usize::MAX; n];
+    for (l, &g) in idx.iter().enumerate() {
+        local[g] = l;
+    }
+    local
+}
+
+/// Calls `f(kind, i, j, v)` for the bearing entries at `speed` that fall in the block of
+/// positions `local`, in block positions (kind 0 = stiffness, 1 = damping, 2 = mass).
+pub(crate) fn block_bearing_entries(
+    sys: &RotorSystem,
+    local: &[usize],
+    speed: f64,
+    mut f: impl FnMut(usize, usize, usize, f64),
+) {
+    sys.for_each_bearing_entry(speed, |kind, i, j, v| {
+        let (i, j) = (local[i], local[j]);
+        if i != usize::MAX && j != usize::MAX {
+            f(kind, i, j, v);
+        }
+    });
+}
+
+/// Widens the half-bandwidths `(kl, ku)` of a block to hold its bearing entries at every
+/// speed of `speeds`; `each(i, j)` sees every such entry's block position.
+pub(crate) fn widen_for_bearings(
+    sys: &RotorSystem,
+    local: &[usize],
+    speeds: &[f64],
+    (kl, ku): (&mut usize, &mut usize),
+    mut each: impl FnMut(usize, usize),
+) {
+    for &w in speeds {
+        block_bearing_entries(sys, local, w, |_, i, j, _| {
+            *kl = (*kl).max(i.saturating_sub(j));
+            *ku = (*ku).max(j.saturating_sub(i));
+            each(i, j);
+        });
+    }
+}
+
+/// Adds the block's bearing entries at `speed` into the bands `[k, c, m]`; false when an
+/// entry falls outside its band or `also(kind, i, j, v)` refuses it (the entry is then not
+/// added).
+pub(crate) fn stamp_bearings(
+    sys: &RotorSystem,
+    local: &[usize],
+    speed: f64,
+    [k, c, m]: [&mut BandMatrix<f64>; 3],
+    mut also: impl FnMut(usize, usize, usize, f64) -> bool,
+) -> bool {
+    let mut inside = true;
+    block_bearing_entries(sys, local, speed, |kind, i, j, v| {
+        let band = match kind {
+            0 => &mut *k,
+            1 => &mut *c,
+            _ => &mut *m,
+        };
+        if band.in_band(i, j) && also(kind, i, j, v) {
+            band.add(i, j, v);
+        } else {
+            inside = false;
+        }
+    });
+    inside
+}
+
 /// The speed-independent band matrices of one block and where bearings stamp into it.
 pub(crate) struct BlockBands {
     /// Global DOF indices of the block, sorted.
@@ -71,10 +141,7 @@ pub(crate) struct BlockBands {
 impl BlockBands {
     /// The block `idx` of `sys`, its band wide enough for the bearing entries at `speeds`.
     pub fn new(sys: &RotorSystem, idx: Vec<usize>, speeds: &[f64]) -> BlockBands {
-        let mut local = vec![usize::MAX; sys.n()];
-        for (l, &g) in idx.iter().enumerate() {
-            local[g] = l;
-        }
+        let local = block_positions(sys.n(), &idx);
         let globals = [&sys.m0, &sys.c0, &sys.g, &sys.k0, &sys.k2].map(|a| a.band());
         let (mut kl, mut ku) = (0, 0);
         let visit = |f: &mut dyn FnMut(usize, usize, usize, f64)| {
@@ -96,15 +163,7 @@ impl BlockBands {
             kl = kl.max(i.saturating_sub(j));
             ku = ku.max(j.saturating_sub(i));
         });
-        for &w in speeds {
-            sys.for_each_bearing_entry(w, |_, i, j, _| {
-                let (i, j) = (local[i], local[j]);
-                if i != usize::MAX && j != usize::MAX {
-                    kl = kl.max(i.saturating_sub(j));
-                    ku = ku.max(j.saturating_sub(i));
-                }
-            });
-        }
+        widen_for_bearings(sys, &local, speeds, (&mut kl, &mut ku), |_, _| {});
         let nb = idx.len();
         let mut parts = std::array::from_fn(|_| BandMatrix::zeros(nb, kl, ku));
         visit(&mut |p, i, j, v| parts[p].add(i, j, v));
@@ -123,23 +182,13 @@ impl BlockBands {
         let (mut m, mut d, mut k) = (m0.clone(), c0.clone(), k0.clone());
         d.add_scaled(speed, g);
         k.add_scaled(speed * speed, k2);
-        let mut inside = true;
-        sys.for_each_bearing_entry(speed, |kind, i, j, v| {
-            let (i, j) = (self.local[i], self.local[j]);
-            if i == usize::MAX || j == usize::MAX {
-                return;
-            }
-            let band = match kind {
-                0 => &mut k,
-                1 => &mut d,
-                _ => &mut m,
-            };
-            if band.in_band(i, j) {
-                band.add(i, j, v);
-            } else if v != 0.0 {
-                inside = false;
-            }
-        });
+        let inside = stamp_bearings(
+            sys,
+            &self.local,
+            speed,
+            [&mut k, &mut d, &mut m],
+            |_, _, _, _| true,
+        );
         inside.then(|| BandSystem::new(m, d, k))
     }
 
@@ -151,16 +200,10 @@ impl BlockBands {
         let mut d = Mat::from_fn(nb, nb, |i, j| c0.get(i, j) + speed * g.get(i, j));
         let s2 = speed * speed;
         let mut k = Mat::from_fn(nb, nb, |i, j| k0.get(i, j) + s2 * k2.get(i, j));
-        sys.for_each_bearing_entry(speed, |kind, i, j, v| {
-            let (i, j) = (self.local[i], self.local[j]);
-            if i == usize::MAX || j == usize::MAX {
-                return;
-            }
-            match kind {
-                0 => k[(i, j)] += v,
-                1 => d[(i, j)] += v,
-                _ => m[(i, j)] += v,
-            }
+        block_bearing_entries(sys, &self.local, speed, |kind, i, j, v| match kind {
+            0 => k[(i, j)] += v,
+            1 => d[(i, j)] += v,
+            _ => m[(i, j)] += v,
         });
         [m, d, k]
     }
@@ -176,11 +219,7 @@ impl BlockBands {
         }
         let entries = |w: f64| {
             let mut e = Vec::new();
-            sys.for_each_bearing_entry(w, |kind, i, j, v| {
-                if self.local[i] != usize::MAX && self.local[j] != usize::MAX {
-                    e.push((kind, i, j, v));
-                }
-            });
+            block_bearing_entries(sys, &self.local, w, |kind, i, j, v| e.push((kind, i, j, v)));
             e
         };
         entries(lo) == entries(hi)

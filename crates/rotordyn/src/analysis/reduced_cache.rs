@@ -4,6 +4,7 @@
 
 use faer::Mat;
 
+use super::band_cache::{block_positions, stamp_bearings, widen_for_bearings};
 use crate::assembly::RotorSystem;
 use crate::linalg::band::{bandwidths, BandMatrix};
 use crate::linalg::eig::submatrix;
@@ -45,10 +46,7 @@ impl BandCache {
             // Ω²-dependent (flexible-disk) stiffness is not in this cache: dense blocks.
             return None;
         }
-        let mut local = vec![usize::MAX; sys.n()];
-        for (l, &g) in idx.iter().enumerate() {
-            local[g] = l;
-        }
+        let local = block_positions(sys.n(), idx);
         let dense = [&sys.m0, &sys.c0, &sys.g, &sys.k0].map(|a| submatrix(a, idx));
         let (mut kl, mut ku) = (0, 0);
         for a in &dense {
@@ -58,21 +56,14 @@ impl BandCache {
         }
         let mut bearing_row = vec![usize::MAX; idx.len()];
         let mut rows = Vec::new();
-        for &w in speeds {
-            sys.for_each_bearing_entry(w, |_, i, j, _| {
-                let (i, j) = (local[i], local[j]);
-                if i != usize::MAX && j != usize::MAX {
-                    kl = kl.max(i.saturating_sub(j));
-                    ku = ku.max(j.saturating_sub(i));
-                    for r in [i, j] {
-                        if bearing_row[r] == usize::MAX {
-                            bearing_row[r] = rows.len();
-                            rows.push(r);
-                        }
-                    }
+        widen_for_bearings(sys, &local, speeds, (&mut kl, &mut ku), |i, j| {
+            for r in [i, j] {
+                if bearing_row[r] == usize::MAX {
+                    bearing_row[r] = rows.len();
+                    rows.push(r);
                 }
-            });
-        }
+            }
+        });
         let parts = dense
             .each_ref()
             .map(|a| BandMatrix::from_dense_with(a, kl, ku).expect("band from its own widths"));
@@ -103,25 +94,20 @@ impl BandCache {
         let r = self.phi_rows.len() / nb.max(1);
         // Bearing entries per kind on the bearing rows: B (r × r), then Φ_Rᵀ B Φ_R.
         let mut b = [vec![0.0; r * r], vec![0.0; r * r], vec![0.0; r * r]];
-        let mut inside = true;
-        sys.for_each_bearing_entry(speed, |kind, i, j, v| {
-            let (i, j) = (self.local[i], self.local[j]);
-            if i == usize::MAX || j == usize::MAX {
-                return;
-            }
-            let band = match kind {
-                0 => &mut k,
-                1 => &mut c,
-                _ => &mut m,
-            };
-            let (ri, rj) = (self.bearing_row[i], self.bearing_row[j]);
-            if !band.in_band(i, j) || ri == usize::MAX || rj == usize::MAX {
-                inside = false;
-                return;
-            }
-            band.add(i, j, v);
-            b[kind.min(2)][ri * r + rj] += v;
-        });
+        let inside = stamp_bearings(
+            sys,
+            &self.local,
+            speed,
+            [&mut k, &mut c, &mut m],
+            |kind, i, j, v| {
+                let (ri, rj) = (self.bearing_row[i], self.bearing_row[j]);
+                if ri == usize::MAX || rj == usize::MAX {
+                    return false;
+                }
+                b[kind.min(2)][ri * r + rj] += v;
+                true
+            },
+        );
         let pr = &self.phi_rows;
         let mut t = vec![0.0; nb];
         for (kind, proj) in [(0, &mut pk), (1, &mut pc), (2, &mut pm)] {

@@ -1,22 +1,39 @@
-//! Flexible disks in the rotor system: each kept harmonic's fixed-frame ring-element
+//! Flexible disks as linear elements: each kept harmonic's fixed-frame ring-element
 //! matrices, with the bore node's fields expressed by the rigid motion of the shaft node
 //! (n = 0: axial z and torsion rz; n = 1: x, y, rx, ry; n ≥ 2: clamped).
 
 use super::dofs::DofMap;
+use super::element::{LinearElement, Part, Sink};
 use crate::elements::flexible_disk::{block_matrices, fixed_frame, rigid_field, Prestress};
 use crate::model::flexible_disk::FlexibleDisk;
-use crate::model::Model;
 
-/// Adds every flexible disk into `[m, g, k0, k2]` (global order).
-pub(super) fn add<A>(model: &Model, dofs: &DofMap, mats: [&mut A; 4])
-where
-    A: std::ops::IndexMut<(usize, usize), Output = f64>,
-{
-    let [m, g, k0, k2] = mats;
-    for (k, fd) in model.flexible_disks.iter().enumerate() {
+/// One flexible disk of a model with its index (its harmonics' DOF ranges carry it).
+#[derive(Debug, Clone)]
+pub struct FlexibleDiskElement {
+    /// Index into `Model::flexible_disks`.
+    pub index: usize,
+    /// The disk.
+    pub disk: FlexibleDisk,
+}
+
+impl LinearElement for FlexibleDiskElement {
+    /// A harmonic couples its DOFs to the shaft node's rigid motion.
+    fn bandwidth(&self, dofs: &DofMap) -> usize {
+        let node = dofs.node(self.disk.node);
+        let lo = node.iter().flatten().copied().min();
+        dofs.flexible
+            .iter()
+            .filter(|r| r.disk == self.index)
+            .map(|r| r.start + r.len - 1 - lo.unwrap_or(r.start).min(r.start))
+            .max()
+            .unwrap_or(0)
+    }
+
+    fn add_constant(&self, dofs: &DofMap, out: &mut Sink) {
+        let fd = &self.disk;
         let pre = Prestress::centrifugal(&fd.geometry);
         let node = dofs.node(fd.node);
-        for range in dofs.flexible.iter().filter(|r| r.disk == k) {
+        for range in dofs.flexible.iter().filter(|r| r.disk == self.index) {
             let n = range.n;
             let fields = FlexibleDisk::fields(n);
             let blk = block_matrices(&fd.geometry, fields, &pre);
@@ -50,10 +67,10 @@ where
                     for &(i, ci) in &map[a] {
                         for &(j, cj) in &map[b] {
                             let c = ci * cj;
-                            m[(i, j)] += c * v[0];
-                            g[(i, j)] += c * v[1];
-                            k0[(i, j)] += c * v[2];
-                            k2[(i, j)] += c * v[3];
+                            for (p, vp) in [Part::M, Part::G, Part::K, Part::K2].into_iter().zip(v)
+                            {
+                                out(p, i, j, c * vp);
+                            }
                         }
                     }
                 }

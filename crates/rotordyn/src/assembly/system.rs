@@ -2,12 +2,12 @@
 
 use faer::Mat;
 
+use std::sync::Arc;
+
 use super::dofs::{Dof, DofMap};
+use super::element::{spread, LinearElement, Part};
 use super::lazy_dense::LazyDense;
-use crate::elements::bearing::{stamp, BearingCoefficients};
-use crate::elements::disk::{disk_matrices, point_mass_matrix};
-use crate::elements::drive::drive_matrices;
-use crate::elements::shaft::shaft_matrices;
+use super::linear::model_elements;
 use crate::error::{Error, Result};
 use crate::linalg::band::BandMatrix;
 use crate::model::{Bearing, Drive, Model};
@@ -25,15 +25,8 @@ pub struct SystemMatrices {
     pub k: Mat<f64>,
 }
 
-/// A bearing with its global DOF indices.
-#[derive(Debug, Clone)]
-struct BearingStamp {
-    node: [usize; 2],
-    link: Option<[usize; 2]>,
-    bearing: Bearing,
-}
-
-/// A model assembled once: speed-independent matrices plus bearings evaluated per speed.
+/// A model assembled once: speed-independent matrices plus the elements evaluated per speed
+/// (bearings, seals, supports).
 ///
 /// The matrices are stored banded (node-by-node numbering); their dense views are built on
 /// first use only (see [`LazyDense`]).
@@ -53,132 +46,48 @@ pub struct RotorSystem {
     /// Stiffness per Ω² (flexible disks: prestress, spin softening, fixed-frame terms);
     /// `matrices_at` adds Ω² k2 to the stiffness.
     pub k2: LazyDense,
-    bearings: Vec<BearingStamp>,
+    /// The elements that depend on speed, in assembly order.
+    at_speed: Vec<Arc<dyn LinearElement>>,
     drives: Vec<Drive>,
 }
 
-fn lateral_pair(dofs: &DofMap, node: usize) -> Option<[usize; 2]> {
-    Some([dofs.get(node, Dof::X)?, dofs.get(node, Dof::Y)?])
-}
-
 impl RotorSystem {
-    /// Assembles a validated model.
+    /// Assembles a validated model: one loop over its linear elements.
     pub fn assemble(model: &Model) -> Result<RotorSystem> {
+        RotorSystem::assemble_with(model, Vec::new())
+    }
+
+    /// Assembles a validated model with further linear elements on its DOFs (added after
+    /// the model's own, in the order given).
+    pub fn assemble_with(model: &Model, extra: Vec<Arc<dyn LinearElement>>) -> Result<RotorSystem> {
         let dofs = DofMap::new(model);
         let n = dofs.len();
         if n == 0 {
             return Err(Error::Argument("model has no degrees of freedom".into()));
         }
-        let w = structure_bandwidth(model, &dofs);
-        let mut m0 = Band(BandMatrix::<f64>::zeros(n, w, w));
-        let mut k0 = Band(BandMatrix::<f64>::zeros(n, w, w));
-        let mut g = Band(BandMatrix::<f64>::zeros(n, w, w));
-        let mut c0 = Band(BandMatrix::<f64>::zeros(n, w, w));
-        let mut k2 = Band(BandMatrix::<f64>::zeros(n, w, w));
-        super::flexible::add(model, &dofs, [&mut m0, &mut g, &mut k0, &mut k2]);
-        for e in &model.shaft {
-            let em = shaft_matrices(e);
-            let idx = dofs.element(e.node, e.node + 1);
-            for a in 0..12 {
-                let Some(i) = idx[a] else { continue };
-                for b in 0..12 {
-                    let Some(j) = idx[b] else { continue };
-                    m0[(i, j)] += em.m[a][b];
-                    k0[(i, j)] += em.k[a][b];
-                    g[(i, j)] += em.g[a][b];
-                    c0[(i, j)] += e.alpha * em.m[a][b] + e.beta * em.k[a][b];
-                }
-            }
+        let mut elements = model_elements(model);
+        elements.extend(extra);
+        for e in &elements {
+            e.check(&dofs)?;
         }
-        let mut add_node = |node: usize, mm: &[[f64; 6]; 6], gg: Option<&[[f64; 6]; 6]>| {
-            let idx = dofs.node(node);
-            for a in 0..6 {
-                let Some(i) = idx[a] else { continue };
-                for b in 0..6 {
-                    let Some(j) = idx[b] else { continue };
-                    m0[(i, j)] += mm[a][b];
-                    if let Some(gg) = gg {
-                        g[(i, j)] += gg[a][b];
-                    }
-                }
-            }
-        };
-        for d in &model.disks {
-            let (mm, gg) = disk_matrices(d);
-            add_node(d.node, &mm, Some(&gg));
+        let w = structure_bandwidth(&elements, &dofs);
+        // Indexed like `Part`: M, C, G, K, K₂.
+        let mut parts: [Band; 5] = std::array::from_fn(|_| Band(BandMatrix::zeros(n, w, w)));
+        for e in &elements {
+            e.add_constant(&dofs, &mut |p, i, j, v| parts[p as usize][(i, j)] += v);
         }
-        for p in &model.point_masses {
-            add_node(p.node, &point_mass_matrix(p), None);
-        }
-        for d in &model.drives {
-            let idx = dofs.node(d.node);
-            if idx[Dof::Rz as usize].is_none() {
-                return Err(Error::Argument(format!(
-                    "drive '{}' at node {} needs the torsion DOF rz, which the model switched off",
-                    d.tag, d.node
-                )));
-            }
-            let (kd, cd) = drive_matrices(d);
-            for a in 0..6 {
-                let Some(i) = idx[a] else { continue };
-                for b in 0..6 {
-                    let Some(j) = idx[b] else { continue };
-                    k0[(i, j)] += kd[a][b];
-                    c0[(i, j)] += cd[a][b];
-                }
-            }
-        }
-        // Axial bearing coefficients (speed-independent, see validation) on z: to the link's
-        // z when it has one (a shaft node), else to ground (support nodes carry x, y only).
-        for b in &model.bearings {
-            let Some(i) = dofs.get(b.node, Dof::Z) else {
-                continue;
-            };
-            let j = b.link.and_then(|l| dofs.get(l, Dof::Z));
-            for (c, target) in b.axial.iter().zip([&mut k0, &mut c0]) {
-                let v = c.constant().unwrap_or(0.0);
-                if v == 0.0 {
-                    continue;
-                }
-                target[(i, i)] += v;
-                if let Some(j) = j {
-                    target[(j, j)] += v;
-                    target[(i, j)] -= v;
-                    target[(j, i)] -= v;
-                }
-            }
-        }
-        let mut bearings = Vec::new();
-        for b in &model.bearings {
-            let node = lateral_pair(&dofs, b.node).ok_or_else(|| {
-                Error::Argument(format!(
-                    "bearing '{}' at node {} needs lateral DOFs, which the model switched off",
-                    b.tag, b.node
-                ))
-            })?;
-            let link = match b.link {
-                Some(l) => Some(lateral_pair(&dofs, l).ok_or_else(|| {
-                    Error::Argument(format!(
-                        "bearing '{}': link node {l} has no lateral DOFs",
-                        b.tag
-                    ))
-                })?),
-                None => None,
-            };
-            bearings.push(BearingStamp {
-                node,
-                link,
-                bearing: b.clone(),
-            });
-        }
+        let [m0, c0, g, k0, k2] = parts.map(|b| LazyDense::new(b.0));
         Ok(RotorSystem {
             dofs,
-            m0: LazyDense::new(m0.0),
-            k0: LazyDense::new(k0.0),
-            c0: LazyDense::new(c0.0),
-            g: LazyDense::new(g.0),
-            k2: LazyDense::new(k2.0),
-            bearings,
+            m0,
+            k0,
+            c0,
+            g,
+            k2,
+            at_speed: elements
+                .into_iter()
+                .filter(|e| e.depends_on_speed())
+                .collect(),
             drives: model.drives.clone(),
         })
     }
@@ -188,13 +97,11 @@ impl RotorSystem {
         self.dofs.len()
     }
 
-    /// Adds the bearings' coefficients at `speed` into M, C and K (scaled by `scale`).
-    fn add_bearings(&self, speed: f64, m: &mut Mat<f64>, c: &mut Mat<f64>, k: &mut Mat<f64>) {
-        for s in &self.bearings {
-            let bc = BearingCoefficients::of(&s.bearing, speed);
-            stamp(&bc.k, s.node, s.link, &mut |i, j, v| k[(i, j)] += v);
-            stamp(&bc.c, s.node, s.link, &mut |i, j, v| c[(i, j)] += v);
-            stamp(&bc.m, s.node, s.link, &mut |i, j, v| m[(i, j)] += v);
+    /// Calls `f(part, i, j, v)` for every entry of the speed-dependent elements at `speed`
+    /// (global indices; parts M, C and K).
+    fn for_each_speed_entry(&self, speed: f64, f: &mut dyn FnMut(Part, usize, usize, f64)) {
+        for e in &self.at_speed {
+            e.add_at_speed(speed, &self.dofs, f);
         }
     }
 
@@ -212,16 +119,11 @@ impl RotorSystem {
             local[g] = l;
         }
         const OUT: usize = usize::MAX;
-        for s in &self.bearings {
-            let bc = BearingCoefficients::of(&s.bearing, speed);
-            for (a, target) in [(&bc.k, &mut k), (&bc.c, &mut c), (&bc.m, &mut m)] {
-                stamp(a, s.node, s.link, &mut |i, j, v| {
-                    if local[i] != OUT && local[j] != OUT {
-                        target[(local[i], local[j])] += v;
-                    }
-                });
+        self.for_each_speed_entry(speed, &mut |p, i, j, v| {
+            if local[i] != OUT && local[j] != OUT {
+                pick(p, [&mut m, &mut c, &mut k])[(local[i], local[j])] += v;
             }
-        }
+        });
         SystemMatrices {
             m,
             c,
@@ -230,15 +132,20 @@ impl RotorSystem {
         }
     }
 
-    /// Calls `f(kind, i, j, v)` for every nonzero bearing entry at `speed` (global indices;
-    /// kind 0 = stiffness, 1 = damping, 2 = added mass).
+    /// Calls `f(kind, i, j, v)` for every nonzero entry of the speed-dependent elements
+    /// (bearings, seals, supports) at `speed` (global indices; kind 0 = stiffness,
+    /// 1 = damping, 2 = added mass).
     pub fn for_each_bearing_entry(&self, speed: f64, mut f: impl FnMut(usize, usize, usize, f64)) {
-        for s in &self.bearings {
-            let bc = BearingCoefficients::of(&s.bearing, speed);
-            for (kind, a) in [&bc.k, &bc.c, &bc.m].into_iter().enumerate() {
-                stamp(a, s.node, s.link, &mut |i, j, v| f(kind, i, j, v));
+        self.for_each_speed_entry(speed, &mut |p, i, j, v| {
+            let kind = match p {
+                Part::K => 0,
+                Part::C => 1,
+                _ => 2,
+            };
+            if v != 0.0 {
+                f(kind, i, j, v);
             }
-        }
+        });
     }
 
     /// Diagonals of M and K at `speed`.
@@ -249,19 +156,11 @@ impl RotorSystem {
         let mut kd: Vec<f64> = (0..n)
             .map(|i| self.k0.at(i, i) + s2 * self.k2.at(i, i))
             .collect();
-        for s in &self.bearings {
-            let bc = BearingCoefficients::of(&s.bearing, speed);
-            stamp(&bc.k, s.node, s.link, &mut |i, j, v| {
-                if i == j {
-                    kd[i] += v
-                }
-            });
-            stamp(&bc.m, s.node, s.link, &mut |i, j, v| {
-                if i == j {
-                    md[i] += v
-                }
-            });
-        }
+        self.for_each_speed_entry(speed, &mut |p, i, j, v| match p {
+            Part::K if i == j => kd[i] += v,
+            Part::M if i == j => md[i] += v,
+            _ => {}
+        });
         (md, kd)
     }
 
@@ -273,7 +172,9 @@ impl RotorSystem {
         if self.has_spin_stiffness() {
             k += speed * speed * &*self.k2;
         }
-        self.add_bearings(speed, &mut m, &mut c, &mut k);
+        self.for_each_speed_entry(speed, &mut |p, i, j, v| {
+            pick(p, [&mut m, &mut c, &mut k])[(i, j)] += v
+        });
         SystemMatrices {
             m,
             c,
@@ -285,16 +186,21 @@ impl RotorSystem {
     /// The same system with every bearing replaced by an isotropic spring `k` without damping
     /// or cross-coupling, seals dropped and supports kept, for the undamped critical speed map.
     pub fn with_bearing_stiffness(&self, k: f64) -> RotorSystem {
+        use crate::model::BearingKind;
         let mut s = self.clone();
-        s.bearings
-            .retain(|st| st.bearing.kind != crate::model::BearingKind::Seal);
-        for st in &mut s.bearings {
-            if st.bearing.kind == crate::model::BearingKind::Bearing {
-                let mut b = Bearing::isotropic(st.bearing.node, k, 0.0, &st.bearing.tag);
-                b.link = st.bearing.link;
-                st.bearing = b;
-            }
-        }
+        s.at_speed = self
+            .at_speed
+            .iter()
+            .filter_map(|e| match e.bearing() {
+                Some(b) if b.kind == BearingKind::Seal => None,
+                Some(b) if b.kind == BearingKind::Bearing => {
+                    let mut spring = Bearing::isotropic(b.node, k, 0.0, &b.tag);
+                    spring.link = b.link;
+                    Some(Arc::new(spring) as Arc<dyn LinearElement>)
+                }
+                _ => Some(e.clone()),
+            })
+            .collect();
         s
     }
 }
@@ -315,7 +221,7 @@ impl RotorSystem {
 
     /// The bearing models, in model order.
     pub fn bearing_models(&self) -> impl Iterator<Item = &Bearing> {
-        self.bearings.iter().map(|s| &s.bearing)
+        self.at_speed.iter().filter_map(|e| e.bearing())
     }
 
     /// The torsional drives (included in K and C), in model order.
@@ -348,7 +254,7 @@ impl Clone for RotorSystem {
             c0: self.c0.duplicate(),
             g: self.g.duplicate(),
             k2: self.k2.duplicate(),
-            bearings: self.bearings.clone(),
+            at_speed: self.at_speed.clone(),
             drives: self.drives.clone(),
         }
     }
@@ -375,32 +281,21 @@ impl std::ops::IndexMut<(usize, usize)> for Band {
     }
 }
 
+/// The target of a speed-dependent entry among `[m, c, k]` (the only parts evaluated at a
+/// speed).
+fn pick<'a>(p: Part, [m, c, k]: [&'a mut Mat<f64>; 3]) -> &'a mut Mat<f64> {
+    match p {
+        Part::M => m,
+        Part::C => c,
+        Part::K => k,
+        Part::G | Part::K2 => unreachable!("G and K₂ are speed-independent parts"),
+    }
+}
+
 /// Half-bandwidth of the speed-independent matrices: the widest index distance within one
-/// shaft element or one node (disks, point masses, drives act on single nodes).
-fn structure_bandwidth(model: &Model, dofs: &DofMap) -> usize {
-    let spread = |idx: &[Option<usize>]| {
-        let (lo, hi) = idx
-            .iter()
-            .flatten()
-            .fold((usize::MAX, 0), |(lo, hi), &i| (lo.min(i), hi.max(i)));
-        if lo == usize::MAX {
-            0
-        } else {
-            hi - lo
-        }
-    };
-    let mut w = 0;
-    for e in &model.shaft {
-        w = w.max(spread(&dofs.element(e.node, e.node + 1)));
-    }
-    for node in 0..dofs.n_nodes() {
-        w = w.max(spread(&dofs.node(node)));
-    }
-    // A flexible disk's harmonics couple its DOFs to the shaft node's rigid motion.
-    for fd in &dofs.flexible {
-        let node = dofs.node(model.flexible_disks[fd.disk].node);
-        let lo = node.iter().flatten().copied().min().unwrap_or(fd.start);
-        w = w.max(fd.start + fd.len - 1 - lo.min(fd.start));
-    }
-    w
+/// element or one node.
+fn structure_bandwidth(elements: &[Arc<dyn LinearElement>], dofs: &DofMap) -> usize {
+    let nodes = (0..dofs.n_nodes()).map(|node| spread(dofs.node(node).into_iter().flatten()));
+    let elements = elements.iter().map(|e| e.bandwidth(dofs));
+    nodes.chain(elements).max().unwrap_or(0)
 }
