@@ -1,14 +1,12 @@
 //! `rotordyn stability`: level I stability sweep of destabilizing cross-coupling.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::stability::{
-    anticipated_cross_coupling, stability, stability_table, StabilityOptions, StabilityResult,
-    Stage,
+    anticipated_cross_coupling, stability, StabilityOptions, StabilityResult, Stage,
 };
-use rotordyn::output::svg::{palette, Chart, Marker, Series, Stroke, Style};
+use rotordyn::output::stability_out::{stability_csv, stability_svg, stability_table};
 use rotordyn::units;
 
 use crate::OutputArgs;
@@ -126,75 +124,6 @@ pub fn run(a: &StabilityArgs) -> Result<()> {
 fn write_files(dir: &Path, r: &StabilityResult) -> Result<()> {
     std::fs::create_dir_all(dir)
         .with_context(|| format!("{}: cannot create directory", dir.display()))?;
-    let mut csv =
-        String::from("q_n_m,log_dec_forward,frequency_forward_rad_s,log_dec_backward,mac\n");
-    for p in &r.points {
-        let b = p.log_dec_backward.map_or(String::new(), |d| d.to_string());
-        writeln!(
-            csv,
-            "{},{},{},{},{}",
-            p.q_n_m, p.log_dec_forward, p.frequency_forward_rad_s, b, p.mac
-        )?;
-    }
-    crate::io::write(dir, "stability.csv", &csv)?;
+    crate::io::write(dir, "stability.csv", &stability_csv(r))?;
     crate::io::write(dir, "stability.svg", &stability_svg(r))
-}
-
-fn stability_svg(r: &StabilityResult) -> String {
-    let mut chart = Chart::new(
-        format!(
-            "Level I stability at {:.0} rpm",
-            units::rad_s_to_rpm(r.speed_rad_s)
-        ),
-        "cross-coupled stiffness q (N/m)",
-        "log decrement",
-    );
-    let fwd: Vec<(f64, f64)> = r
-        .points
-        .iter()
-        .map(|p| (p.q_n_m, p.log_dec_forward))
-        .collect();
-    chart.push(Series::new(
-        "first forward mode",
-        fwd,
-        Style::line(palette(0)),
-    ));
-    let bwd: Vec<(f64, f64)> = r
-        .points
-        .iter()
-        .filter_map(|p| Some((p.q_n_m, p.log_dec_backward?)))
-        .collect();
-    if !bwd.is_empty() {
-        chart.push(Series::new(
-            "first backward mode",
-            bwd,
-            Style::line(palette(1)),
-        ));
-    }
-    let q_last = r.points.last().map_or(1.0, |p| p.q_n_m);
-    chart.push(Series::new(
-        "level I minimum log dec 0.1",
-        vec![(0.0, 0.1), (q_last, 0.1)],
-        Style::line("#888888").with_stroke(Stroke::Dashed),
-    ));
-    chart.push(Series::new(
-        "zero",
-        vec![(0.0, 0.0), (q_last, 0.0)],
-        Style::line("#000000").with_width(0.8).in_legend(false),
-    ));
-    if let Some(q0) = r.q0_n_m {
-        chart.push(Series::new(
-            format!("q0 = {q0:.3e} N/m"),
-            vec![(q0, 0.0)],
-            Style::markers(palette(0), Marker::Square),
-        ));
-    }
-    if let Some(l) = &r.level_one {
-        chart.push(Series::new(
-            format!("q_A = {:.3e} N/m", l.q_anticipated_n_m),
-            vec![(l.q_anticipated_n_m, l.log_dec_at_q_anticipated)],
-            Style::markers(palette(3), Marker::Circle),
-        ));
-    }
-    chart.to_svg()
 }

@@ -3,8 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use rotordyn::analysis::unbalance::{self, FrfKind, Probe, Unbalance, UnbalanceOptions};
-use rotordyn::output::forced;
+use rotordyn::analysis::unbalance::{self, FrfKind, Probe, UnbalanceOptions};
+use rotordyn::model::loads::Unbalance;
+use rotordyn::output::{api684_out, forced};
 use rotordyn::units;
 
 use crate::io::{out_dir, progress, write};
@@ -267,15 +268,11 @@ fn run_unbalance(
         None => None,
     };
     if out.json {
-        let mut v = serde_json::to_value(&r)?;
-        if let (Some(rep), Some(obj)) = (&report, v.as_object_mut()) {
-            obj.insert("api684".into(), serde_json::to_value(rep)?);
-        }
-        outln!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", api684_out::unbalance_json(&r, report.as_ref())?);
     } else {
         out!("{}", forced::unbalance_table(&r));
         if let Some(rep) = &report {
-            out!("\n{}", rotordyn::analysis::api684::report_table(rep));
+            out!("\n{}", api684_out::report_table(rep));
         }
     }
     if let Some(dir) = &out.out {

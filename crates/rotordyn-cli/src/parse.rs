@@ -2,10 +2,9 @@
 //! node DOFs, harmonic forces), each error naming the option, the value and what is allowed.
 
 use anyhow::{bail, Context, Result};
-use rotordyn::analysis::unbalance::Unbalance;
 use rotordyn::assembly::Dof;
 use rotordyn::error::show_number;
-use rotordyn::integrate::HarmonicForce;
+use rotordyn::model::loads::{HarmonicForce, Unbalance};
 
 /// A finite number `text`, part `what` of option `arg` given as `whole`.
 pub fn number(text: &str, arg: &str, whole: &str, what: &str) -> Result<f64> {

@@ -187,7 +187,7 @@ fn assessment_of_a_single_dof_response() {
     rep.add_close_clearance(&speeds, "seal2", &amp, 60e-6)
         .unwrap();
     assert!(!rep.clearances[0].pass && rep.clearances[1].pass && !rep.pass);
-    let text = rotordyn::analysis::api684::report_table(&rep);
+    let text = rotordyn::output::api684_out::report_table(&rep);
     assert!(text.contains("FAIL"));
     // No sweep point inside the operating range: an argument error, not a panic.
     assert!(assess(&speeds, &probes, (9000.0, 9500.0), 1e-4, 2e-4).is_err());

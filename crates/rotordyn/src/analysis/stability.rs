@@ -14,7 +14,6 @@ use super::modal::{modal, ModalOptions, Mode, ModeKind, Whirl};
 use crate::assembly::RotorSystem;
 use crate::error::{Error, Result};
 use crate::model::{Bearing, BearingKind, Coefficient, Model};
-use crate::output::table::{fixed, render};
 use crate::units::rad_s_to_rpm;
 
 /// Minimum log decrement at q_A for level I (API 617: δ_A < 0.1 calls for level II).
@@ -353,48 +352,4 @@ fn regula_falsi(a: (f64, f64), b: (f64, f64), f: &dyn Fn(f64) -> Result<f64>) ->
         }
     }
     Ok(xb - fb * (xb - xa) / (fb - fa))
-}
-
-/// Plain-text table of a stability sweep with q0 and the level I verdict.
-pub fn stability_table(r: &StabilityResult) -> String {
-    let rows: Vec<Vec<String>> = r
-        .points
-        .iter()
-        .map(|p| {
-            vec![
-                format!("{:.4e}", p.q_n_m),
-                fixed(p.log_dec_forward, 4),
-                fixed(p.frequency_forward_rad_s, 2),
-                p.log_dec_backward.map_or("-".into(), |d| fixed(d, 4)),
-                fixed(p.mac, 3),
-            ]
-        })
-        .collect();
-    let mut out = format!(
-        "Stability at {:.1} rpm, cross-coupling kxy = +q, kyx = −q at node(s) {:?}\n\n",
-        rad_s_to_rpm(r.speed_rad_s),
-        r.nodes
-    );
-    out.push_str(&render(
-        &["q N/m", "log dec fwd", "fwd rad/s", "log dec bwd", "MAC"],
-        &rows,
-    ));
-    out.push('\n');
-    match (r.q0_n_m, r.unstable_at_zero) {
-        (_, true) => {
-            out.push_str("first forward mode unstable or undamped at the first q of the sweep\n")
-        }
-        (Some(q0), false) => out.push_str(&format!("q0 (log dec = 0): {q0:.4e} N/m\n")),
-        (None, false) => out.push_str("q0: not reached within the sweep\n"),
-    }
-    if let Some(l) = &r.level_one {
-        out.push_str(&format!(
-            "q_A = {:.4e} N/m, log dec at q_A = {:.4} (≥ {MIN_LOG_DEC}), q0/q_A = {} (≥ {MIN_RATIO}): level I {}\n",
-            l.q_anticipated_n_m,
-            l.log_dec_at_q_anticipated,
-            l.ratio.map_or("beyond sweep".into(), |x| fixed(x, 2)),
-            if l.pass { "pass" } else { "FAIL (level II required)" }
-        ));
-    }
-    out
 }

@@ -7,39 +7,14 @@ use serde::Deserialize;
 
 use super::checks::positive;
 use super::Material;
-use crate::elements::flexible_disk::{DiskGeometry, Fields};
+use crate::elements::flexible_disk::DiskGeometry;
+pub use crate::elements::flexible_disk::FlexibleDisk;
 use crate::error::{Error, Result};
-
-/// A flexible disk clamped at its bore to a shaft node, kept in the harmonics `nodal_diameters`.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct FlexibleDisk {
-    /// Shaft node the bore is clamped to.
-    pub node: usize,
-    /// Profile, material and mesh.
-    pub geometry: DiskGeometry,
-    /// Circumferential harmonics kept (sorted, distinct).
-    pub nodal_diameters: Vec<usize>,
-    /// Label shown in messages.
-    pub tag: String,
-}
 
 /// Largest nodal-diameter count accepted.
 pub const MAX_NODAL_DIAMETERS: usize = 64;
 
 impl FlexibleDisk {
-    /// Field layout of harmonic `n` (membrane fields for n = 0 and 1).
-    pub fn fields(n: usize) -> Fields {
-        Fields { n, inplane: n <= 1 }
-    }
-
-    /// DOFs the disk adds for harmonic `n` (every radial node but the bore, both blocks of a
-    /// pair for n ≥ 1).
-    pub fn harmonic_dofs(&self, n: usize) -> usize {
-        let nodes = 2 * self.geometry.mesh().r.len() - 2;
-        let blocks = if n == 0 { 1 } else { 2 };
-        blocks * nodes * Self::fields(n).per_node()
-    }
-
     /// Checks the geometry, material and harmonics (also for disks built in Rust).
     pub fn check(&self, loc: &str) -> Result<()> {
         let g = &self.geometry;
@@ -127,14 +102,6 @@ impl FlexibleDisk {
             ));
         }
         Ok(())
-    }
-
-    /// DOFs the disk adds in all.
-    pub fn extra_dofs(&self) -> usize {
-        self.nodal_diameters
-            .iter()
-            .map(|&n| self.harmonic_dofs(n))
-            .sum()
     }
 }
 

@@ -1,6 +1,8 @@
 //! Output of analysis results: tables for people, CSV, and SVG plots.
 
+pub mod api684_out;
 pub mod atomic;
+pub mod blade_out;
 pub mod bladed_out;
 pub mod bladed_plots;
 pub mod csv_out;
@@ -12,6 +14,8 @@ pub mod modal_out;
 pub mod plots;
 pub mod run_up_out;
 pub mod signals_out;
+pub mod stability_out;
+pub mod static_out;
 pub mod svg;
 pub mod sweep_out;
 pub mod table;

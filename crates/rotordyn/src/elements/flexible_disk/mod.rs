@@ -8,7 +8,8 @@
 //! Matrices are for one harmonic block (w = W cos nθ, ψ_r = R cos nθ, ψ_θ = T sin nθ,
 //! u_r = U cos nθ, u_θ = V sin nθ), integrated over θ; the rotating-frame terms (centrifugal
 //! prestress as geometric stiffness, spin softening, Coriolis) are per Ω². Theory:
-//! `docs/theory/flexible-disk.md`.
+//! `docs/theory/flexible-disk.md`. [`FlexibleDisk`] is the element's data: the disk on its
+//! shaft node with the harmonics kept (read and checked in `model::flexible_disk`).
 
 pub mod frames;
 pub mod prestress;
@@ -18,6 +19,42 @@ use faer::Mat;
 
 pub use frames::{fixed_frame, rigid_field, rotating_frame, FrameMatrices};
 pub use prestress::Prestress;
+
+/// A flexible disk clamped at its bore to a shaft node, kept in the harmonics `nodal_diameters`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FlexibleDisk {
+    /// Shaft node the bore is clamped to.
+    pub node: usize,
+    /// Profile, material and mesh.
+    pub geometry: DiskGeometry,
+    /// Circumferential harmonics kept (sorted, distinct).
+    pub nodal_diameters: Vec<usize>,
+    /// Label shown in messages.
+    pub tag: String,
+}
+
+impl FlexibleDisk {
+    /// Field layout of harmonic `n` (membrane fields for n = 0 and 1).
+    pub fn fields(n: usize) -> Fields {
+        Fields { n, inplane: n <= 1 }
+    }
+
+    /// DOFs the disk adds for harmonic `n` (every radial node but the bore, both blocks of a
+    /// pair for n ≥ 1).
+    pub fn harmonic_dofs(&self, n: usize) -> usize {
+        let nodes = 2 * self.geometry.mesh().r.len() - 2;
+        let blocks = if n == 0 { 1 } else { 2 };
+        blocks * nodes * Self::fields(n).per_node()
+    }
+
+    /// DOFs the disk adds in all.
+    pub fn extra_dofs(&self) -> usize {
+        self.nodal_diameters
+            .iter()
+            .map(|&n| self.harmonic_dofs(n))
+            .sum()
+    }
+}
 
 /// Geometry, material and mesh of one annular disk.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
