@@ -150,6 +150,38 @@ fn a_speed_dependent_spring_through_the_trait_matches_a_bearing_table() {
     assert!((grow - 733e3).abs() < 1e-6 * k1[(ix, ix)], "{grow}");
 }
 
+/// A spring to ground stiffened by spin, k = k2 Ω² on x (the form of centrifugal stiffening).
+#[derive(Debug)]
+struct SpinSpring {
+    node: usize,
+    k2: f64,
+}
+
+impl LinearElement for SpinSpring {
+    fn add_constant(&self, dofs: &DofMap, out: &mut Sink) {
+        let i = dofs.get(self.node, Dof::X).expect("lateral DOF");
+        out(Part::K2, i, i, self.k2);
+    }
+}
+
+#[test]
+fn an_omega_squared_stiffness_through_the_trait_enters_at_speed() {
+    let base = examples::friswell_5_9_1(6);
+    let plain = RotorSystem::assemble(&base).unwrap();
+    assert!(!plain.has_spin_stiffness());
+    let spring: Arc<dyn LinearElement> = Arc::new(SpinSpring { node: 3, k2: 2.0 });
+    let sys = RotorSystem::assemble_with(&base, vec![spring]).unwrap();
+    assert!(sys.has_spin_stiffness());
+    // k2 Ω² = 2 · 300² = 1.8e5 N/m more on node 3's x at 300 rad/s than at rest (a
+    // difference of two sums of order 1e8: 1e-6 relative of the entry).
+    let ix = sys.dofs.get(3, Dof::X).unwrap();
+    let (k0, k1) = (sys.matrices_at(0.0).k, sys.matrices_at(300.0).k);
+    let grow = k1[(ix, ix)] - k0[(ix, ix)];
+    assert!((grow - 1.8e5).abs() < 1e-6 * k1[(ix, ix)], "{grow}");
+    let block = sys.block_matrices_at(300.0, &[ix]);
+    assert_eq!(block.k[(0, 0)], k1[(ix, ix)]);
+}
+
 #[test]
 fn an_element_wider_than_the_shaft_band_widens_it() {
     // Nodes 1 and 5 are four nodes apart: wider than any shaft element.

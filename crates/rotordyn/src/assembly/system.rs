@@ -49,6 +49,8 @@ pub struct RotorSystem {
     /// The elements that depend on speed, in assembly order.
     at_speed: Vec<Arc<dyn LinearElement>>,
     drives: Vec<Drive>,
+    /// Some element added Ω² stiffness (a flexible disk, or any element's K₂ entry).
+    spin_stiffness: bool,
 }
 
 impl RotorSystem {
@@ -73,8 +75,12 @@ impl RotorSystem {
         let w = structure_bandwidth(&elements, &dofs);
         // Indexed like `Part`: M, C, G, K, K₂.
         let mut parts: [Band; 5] = std::array::from_fn(|_| Band(BandMatrix::zeros(n, w, w)));
+        let mut spin_stiffness = !dofs.flexible.is_empty();
         for e in &elements {
-            e.add_constant(&dofs, &mut |p, i, j, v| parts[p as usize][(i, j)] += v);
+            e.add_constant(&dofs, &mut |p, i, j, v| {
+                spin_stiffness |= p == Part::K2 && v != 0.0;
+                parts[p as usize][(i, j)] += v
+            });
         }
         let [m0, c0, g, k0, k2] = parts.map(|b| LazyDense::new(b.0));
         Ok(RotorSystem {
@@ -89,6 +95,7 @@ impl RotorSystem {
                 .filter(|e| e.depends_on_speed())
                 .collect(),
             drives: model.drives.clone(),
+            spin_stiffness,
         })
     }
 
@@ -214,9 +221,9 @@ impl RotorSystem {
             .collect()
     }
 
-    /// True when some stiffness depends on Ω² (a flexible disk is present).
+    /// True when some stiffness depends on Ω² (a flexible disk, or an element with K₂).
     pub fn has_spin_stiffness(&self) -> bool {
-        !self.dofs.flexible.is_empty()
+        self.spin_stiffness
     }
 
     /// The bearing models, in model order.
@@ -256,6 +263,7 @@ impl Clone for RotorSystem {
             k2: self.k2.duplicate(),
             at_speed: self.at_speed.clone(),
             drives: self.drives.clone(),
+            spin_stiffness: self.spin_stiffness,
         }
     }
 }
