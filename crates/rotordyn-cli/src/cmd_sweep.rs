@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 use rotordyn::analysis::sweep::{sweep, Direction, SweepOptions};
 use rotordyn::analysis::transient::Method;
-use rotordyn::integrate::{DopriOptions, HhtOptions};
+use rotordyn::integrate::{DopriOptions, HhtOptions, StepControl};
 use rotordyn::output::sweep_out;
 use rotordyn::units;
 
@@ -101,17 +101,16 @@ fn method(name: &str, rtol: f64, atol: f64, stiff: bool) -> Result<Method> {
         "auto" => "dopri".to_string(),
         other => other.to_string(),
     };
+    let step = StepControl {
+        rtol,
+        atol,
+        atol_v: 1e3 * atol,
+        ..Default::default()
+    };
     Ok(match name.as_str() {
-        "dopri" | "dopri5" => Method::Dopri(DopriOptions {
-            rtol,
-            atol,
-            atol_v: 1e3 * atol,
-            ..Default::default()
-        }),
+        "dopri" | "dopri5" => Method::Dopri(DopriOptions { step }),
         "hht" | "hht-alpha" => Method::Hht(HhtOptions {
-            rtol,
-            atol,
-            atol_v: 1e3 * atol,
+            step,
             ..Default::default()
         }),
         other => bail!("--method '{other}': expected auto, dopri or hht"),

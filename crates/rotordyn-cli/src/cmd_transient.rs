@@ -8,7 +8,7 @@ use rotordyn::analysis::transient::{
     self, summarize, Method, PostOptions, SignalSpec, TransientOptions, TransientRun,
 };
 use rotordyn::assembly::Rotor;
-use rotordyn::integrate::{DopriOptions, HhtOptions, SdirkOptions, SpeedProfile};
+use rotordyn::integrate::{DopriOptions, HhtOptions, SdirkOptions, SpeedProfile, StepControl};
 use rotordyn::output::transient_out;
 use rotordyn::units;
 
@@ -262,33 +262,28 @@ fn method(a: &TransientArgs, duration: f64, stiff: bool, atol: f64) -> Result<Me
     if a.lagged_force && !matches!(name.as_str(), "hht" | "hht-alpha") {
         bail!("--lagged-force: needs --method hht (got '{name}')");
     }
+    let step = StepControl {
+        rtol: a.rtol,
+        atol,
+        atol_v: 1e3 * atol,
+        fixed_step: fixed,
+        ..Default::default()
+    };
     match name.as_str() {
-        "dopri" | "dopri5" | "rk45" => Ok(Method::Dopri(DopriOptions {
-            rtol: a.rtol,
-            atol,
-            atol_v: 1e3 * atol,
-            fixed_step: fixed,
-            ..Default::default()
-        })),
+        "dopri" | "dopri5" | "rk45" => Ok(Method::Dopri(DopriOptions { step })),
         "hht" | "hht-alpha" => {
             if !(-1.0 / 3.0..=0.0).contains(&a.alpha) {
                 bail!("--alpha {}: HHT-α needs α in [−1/3, 0]", a.alpha);
             }
             Ok(Method::Hht(HhtOptions {
                 alpha: a.alpha,
-                rtol: a.rtol,
-                atol,
-                atol_v: 1e3 * atol,
-                fixed_step: fixed,
+                step,
                 lagged_force: a.lagged_force,
                 ..Default::default()
             }))
         }
         "sdirk" | "esdirk" => Ok(Method::Sdirk(SdirkOptions {
-            rtol: a.rtol,
-            atol,
-            atol_v: 1e3 * atol,
-            fixed_step: fixed,
+            step,
             ..Default::default()
         })),
         other => bail!("--method '{other}': expected auto, dopri, hht or sdirk"),

@@ -27,6 +27,7 @@ use rotordyn::integrate::{
     dopri5, hht, required_dofs, CraigBampton, DopriOptions, FeOptions, FeTransient, HhtOptions,
     OutputSpec, SecondOrderSystem, SpeedProfile, TransientResult,
 };
+use rotordyn::integrate::{NewtonControl, StepControl};
 use rotordyn::model::Model;
 use std::time::Instant;
 
@@ -167,7 +168,10 @@ fn main() {
 
     let fixed = HhtOptions {
         alpha: 0.0,
-        fixed_step: Some(DT),
+        step: StepControl {
+            fixed_step: Some(DT),
+            ..Default::default()
+        },
         ..Default::default()
     };
     // Reference: adaptive trapezoidal rule (α = 0) at ref_rtol, and 10× tighter to check it.
@@ -192,10 +196,13 @@ fn main() {
     let reference = |rtol: f64| {
         let o = HhtOptions {
             alpha: 0.0,
-            rtol,
-            atol: 1e-4 * rtol,
-            atol_v: 1e-2 * rtol,
-            h_max: 1e-4,
+            step: StepControl {
+                rtol,
+                atol: 1e-4 * rtol,
+                atol_v: 1e-2 * rtol,
+                h_max: 1e-4,
+                ..Default::default()
+            },
             ..Default::default()
         };
         hht(&mut system(&sys), 0.0, &zero, &zero, &out, &o).expect("reference")
@@ -216,7 +223,10 @@ fn main() {
     error(&mut c, &r);
     // The same fixed steps with the Newton iterations converged much further.
     let tight = HhtOptions {
-        newton_tol: 1e-10,
+        newton: NewtonControl {
+            tol: 1e-10,
+            ..fixed.newton
+        },
         ..fixed
     };
     let rt = hht(&mut system(&sys), 0.0, &zero, &zero, &out, &tight).expect("hht tight");
@@ -261,9 +271,12 @@ fn main() {
 
     let adapt = HhtOptions {
         alpha: -0.05,
-        rtol,
-        atol: 1e-9,
-        h_max: 1e-3,
+        step: StepControl {
+            rtol,
+            atol: 1e-9,
+            h_max: 1e-3,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let (t, r) = best(&|| system(&sys), repeat, |s| {
@@ -275,9 +288,11 @@ fn main() {
 
     if args.iter().any(|a| a == "--dopri") {
         let dop = DopriOptions {
-            rtol,
-            atol: 1e-9,
-            ..Default::default()
+            step: StepControl {
+                rtol,
+                atol: 1e-9,
+                ..Default::default()
+            },
         };
         let (t, r) = best(&|| system(&sys), repeat.min(2), |s| {
             dopri5(s, 0.0, &zero, &zero, &out, &dop).expect("dopri5")

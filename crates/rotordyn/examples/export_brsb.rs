@@ -21,6 +21,7 @@ use rotordyn::elements::sfd::SfdParams;
 use rotordyn::integrate::bladed::BladedTransient;
 use rotordyn::integrate::{dopri5, hht, DopriOptions, HhtOptions, OutputSpec, SpeedProfile};
 use rotordyn::integrate::{sdirk, SdirkOptions};
+use rotordyn::integrate::{NewtonControl, StepControl};
 use rotordyn::integrate::{SecondOrderSystem, TransientResult};
 use rotordyn::model::nonlinear::CasingGap;
 use rotordyn::model::Model;
@@ -189,10 +190,12 @@ fn main() {
                "newton_iterations": r.stats.newton_iterations, "q_end": r.q_row(k), "v_end": r.v_row(k)})
     };
     let dop = |rtol: f64| DopriOptions {
-        rtol,
-        atol: rtol * 1e-3,
-        atol_v: rtol,
-        ..Default::default()
+        step: StepControl {
+            rtol,
+            atol: rtol * 1e-3,
+            atol_v: rtol,
+            ..Default::default()
+        },
     };
     // `--reference FILE`: reuse the reference of an earlier export of the same run.
     let reference = match args.iter().position(|a| a == "--reference") {
@@ -221,9 +224,12 @@ fn main() {
         runs.push(r);
         let ho = HhtOptions {
             alpha: -0.05,
-            rtol,
-            atol: rtol * 1e-3,
-            atol_v: rtol,
+            step: StepControl {
+                rtol,
+                atol: rtol * 1e-3,
+                atol_v: rtol,
+                ..Default::default()
+            },
             ..Default::default()
         };
         let mut r = timed(repeat, &|s| {
@@ -241,9 +247,12 @@ fn main() {
     for &rtol in &hht_rtols {
         let ho = HhtOptions {
             alpha: -0.05,
-            rtol,
-            atol: rtol * 1e-3,
-            atol_v: rtol,
+            step: StepControl {
+                rtol,
+                atol: rtol * 1e-3,
+                atol_v: rtol,
+                ..Default::default()
+            },
             ..Default::default()
         };
         let mut r = timed(repeat, &|s| {
@@ -260,16 +269,22 @@ fn main() {
         .collect();
     for &rtol in &sdirk_rtols {
         let so = SdirkOptions {
-            rtol,
-            atol: rtol * 1e-3,
-            atol_v: rtol,
             scheme: if args.iter().any(|a| a == "--hairer-wanner") {
                 rotordyn::integrate::SdirkScheme::HairerWanner
             } else {
                 Default::default()
             },
-            newton_tol: arg(&args, "--newton-tol", 0.1),
+            step: StepControl {
+                rtol,
+                atol: rtol * 1e-3,
+                atol_v: rtol,
+                ..Default::default()
+            },
             jacobian_reuse: arg(&args, "--jacobian-reuse", 0.0),
+            newton: NewtonControl {
+                tol: arg(&args, "--newton-tol", 0.1),
+                ..NewtonControl::SDIRK
+            },
             ..Default::default()
         };
         let mut r = timed(repeat, &|s| {

@@ -183,7 +183,7 @@ fn a_zero_frequency_harmonic_force_is_the_same_static_load_on_every_path() {
     // integrators' tolerance, 1e-6 relative).
     use rotordyn::analysis::transient::{run_with, Method, TransientOptions};
     use rotordyn::assembly::Rotor;
-    use rotordyn::integrate::{HarmonicForce, SdirkOptions};
+    use rotordyn::integrate::{HarmonicForce, SdirkOptions, StepControl};
     // The lumped rotor without its nonlinear elements (run_with an empty list).
     let lumped_rotor = Rotor::assemble(&examples::brsb()).unwrap();
     let run = |amp: f64| {
@@ -191,8 +191,11 @@ fn a_zero_frequency_harmonic_force_is_the_same_static_load_on_every_path() {
             speed: SpeedProfile::Constant(800.0),
             duration: 0.05,
             method: Method::Sdirk(SdirkOptions {
-                rtol: 1e-9,
-                atol: 1e-14,
+                step: StepControl {
+                    rtol: 1e-9,
+                    atol: 1e-14,
+                    ..Default::default()
+                },
                 ..Default::default()
             }),
             harmonics: vec![HarmonicForce {

@@ -6,6 +6,7 @@ use faer::{Mat, Side};
 use rotordyn::assembly::bladed::BladedSystem;
 use rotordyn::assembly::RotorSystem;
 use rotordyn::integrate::bladed::{jacobi_integral, BladedTransient, LUMPED_PAIRS};
+use rotordyn::integrate::StepControl;
 use rotordyn::integrate::{dopri5, DopriOptions, OutputSpec, SpeedProfile};
 use rotordyn::linalg::eig::dense_quadratic_eigen;
 use rotordyn::model::examples;
@@ -74,10 +75,12 @@ fn jacobi_integral_is_conserved_at_constant_speed() {
     let t1 = 0.01; // about two revolutions
     let out = OutputSpec::uniform(0.0, t1, 40);
     let opts = DopriOptions {
-        rtol: 1e-11,
-        atol: 1e-16,
-        atol_v: 1e-13,
-        ..Default::default()
+        step: StepControl {
+            rtol: 1e-11,
+            atol: 1e-16,
+            atol_v: 1e-13,
+            ..Default::default()
+        },
     };
     let res = dopri5(&mut tr, 0.0, &q0, &v0, &out, &opts).unwrap();
     let j0 = jacobi_integral(&sys, &LUMPED_PAIRS, w, 0.0, &q0, &v0);

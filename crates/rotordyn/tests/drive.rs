@@ -11,7 +11,7 @@ use rotordyn::assembly::{Dof, Rotor, RotorSystem};
 use rotordyn::integrate::bladed::BladedTransient;
 use rotordyn::integrate::{
     hht, required_dofs, CraigBampton, FeOptions, FeTransient, HhtOptions, OutputSpec,
-    SecondOrderSystem, SpeedProfile,
+    SecondOrderSystem, SpeedProfile, StepControl,
 };
 use rotordyn::model::Model;
 
@@ -159,9 +159,12 @@ fn run_up() -> SpeedProfile {
 fn hht_opts() -> HhtOptions {
     HhtOptions {
         alpha: -0.1,
-        rtol: 1e-8,
-        atol: 1e-12,
-        atol_v: 1e-9,
+        step: StepControl {
+            rtol: 1e-8,
+            atol: 1e-12,
+            atol_v: 1e-9,
+            ..Default::default()
+        },
         ..Default::default()
     }
 }

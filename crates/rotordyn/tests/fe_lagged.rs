@@ -10,6 +10,7 @@ use rotordyn::elements::rub::{Friction, Rub, RubParams, DEFAULT_V_EPS};
 use rotordyn::integrate::{
     hht, FeOptions, FeTransient, HhtOptions, OutputSpec, SpeedProfile, TransientResult,
 };
+use rotordyn::integrate::{NewtonControl, StepControl};
 use rotordyn::model::{examples, Bearing, Model};
 
 /// The ROSS rub benchmark (bench_transient.rs): rotor_example_with_damping, rub at node 12.
@@ -68,7 +69,10 @@ fn max_abs(a: &TransientResult) -> f64 {
 fn fixed(h: f64) -> HhtOptions {
     HhtOptions {
         alpha: 0.0,
-        fixed_step: Some(h),
+        step: StepControl {
+            fixed_step: Some(h),
+            ..Default::default()
+        },
         ..Default::default()
     }
 }
@@ -172,7 +176,10 @@ fn lagged_forces_converge_to_full_newton_at_first_order() {
         let mut fe = FeTransient::new(&sys, &opts, vec![rub(&xy, None, 7.95e-5, 0.0095)]).unwrap();
         let o = HhtOptions {
             lagged_force: lagged,
-            newton_tol: 1e-8,
+            newton: NewtonControl {
+                tol: 1e-8,
+                ..fixed(h).newton
+            },
             ..fixed(h)
         };
         hht(&mut fe, 0.0, &z, &z, &out, &o).unwrap()
@@ -230,7 +237,10 @@ fn lagged_equals_full_newton_without_nonlinear_elements() {
             let mut fe = FeTransient::new(&sys, &opts, vec![]).unwrap();
             let o = HhtOptions {
                 lagged_force: lagged,
-                newton_tol,
+                newton: NewtonControl {
+                    tol: newton_tol,
+                    ..fixed(1e-4).newton
+                },
                 ..fixed(1e-4)
             };
             hht(&mut fe, 0.0, &z, &z, &out, &o).unwrap()

@@ -10,6 +10,7 @@ use rotordyn::elements::rub::{Friction, Rub, RubParams, DEFAULT_V_EPS};
 use rotordyn::integrate::{
     hht, FeOptions, FeTransient, HhtOptions, OutputSpec, SecondOrderSystem, SpeedProfile,
 };
+use rotordyn::integrate::{NewtonControl, StepControl};
 use rotordyn::model::{examples, Bearing};
 
 /// Friswell's rotor (lateral DOFs), damped bearings, unbalance on disk 1 and a rub ring there.
@@ -70,8 +71,14 @@ fn one_iteration_steps_stay_within_the_newton_tolerance_of_converged_ones() {
         fe.set_tangent_update(update);
         let o = HhtOptions {
             alpha: 0.0,
-            fixed_step: Some(h),
-            newton_tol,
+            step: StepControl {
+                fixed_step: Some(h),
+                ..Default::default()
+            },
+            newton: NewtonControl {
+                tol: newton_tol,
+                ..NewtonControl::HHT
+            },
             ..Default::default()
         };
         hht(&mut fe, 0.0, &z, &z, &out, &o).unwrap()
@@ -92,7 +99,7 @@ fn one_iteration_steps_stay_within_the_newton_tolerance_of_converged_ones() {
     // Each step's Newton error is at most newton_tol in the scaled RMS norm over 2n entries,
     // i.e. ≤ newton_tol·√(2n)·(atol + rtol|q|) per coordinate; on this damped, non-expansive
     // problem the run's difference is at most the sum over the steps.
-    let per_step = 1e-3 * ((2 * n) as f64).sqrt() * (o.atol + o.rtol * rmax);
+    let per_step = 1e-3 * ((2 * n) as f64).sqrt() * (o.step.atol + o.step.rtol * rmax);
     let bound = steps as f64 * per_step;
     let (df, ds) = (diff(&fast), diff(&stale));
     eprintln!(

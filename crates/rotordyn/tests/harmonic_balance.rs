@@ -251,7 +251,7 @@ mod fe {
     use rotordyn::analysis::unbalance::Unbalance;
     use rotordyn::assembly::nonlinear_build::build_nonlinear;
     use rotordyn::assembly::RotorSystem;
-    use rotordyn::integrate::{SdirkOptions, SpeedProfile};
+    use rotordyn::integrate::{SdirkOptions, SpeedProfile, StepControl};
     use rotordyn::model::Model;
 
     fn unbalance() -> Vec<Unbalance> {
@@ -317,9 +317,12 @@ mod fe {
                     speed: SpeedProfile::Constant(speed),
                     duration: revs * 2.0 * std::f64::consts::PI / speed,
                     method: Method::Sdirk(SdirkOptions {
-                        rtol: 1e-9,
-                        atol: 1e-13,
-                        atol_v: 1e-10,
+                        step: StepControl {
+                            rtol: 1e-9,
+                            atol: 1e-13,
+                            atol_v: 1e-10,
+                            ..Default::default()
+                        },
                         ..Default::default()
                     }),
                     samples_per_rev: 64,

@@ -12,6 +12,7 @@ use rotordyn::integrate::{
     dopri5, hht, DopriOptions, FeOptions, FeTransient, HhtOptions, OutputSpec, SecondOrderSystem,
     SpeedProfile,
 };
+use rotordyn::integrate::{NewtonControl, StepControl};
 use rotordyn::model::{examples, Bearing, Disk, DofSelection, Model};
 use rotordyn::{Error, Result};
 
@@ -88,8 +89,10 @@ fn fixed_error(steps: usize, implicit: Option<f64>) -> f64 {
             &[0.0],
             &out,
             &DopriOptions {
-                fixed_step: Some(h),
-                ..Default::default()
+                step: StepControl {
+                    fixed_step: Some(h),
+                    ..Default::default()
+                },
             },
         ),
         Some(alpha) => hht(
@@ -100,9 +103,15 @@ fn fixed_error(steps: usize, implicit: Option<f64>) -> f64 {
             &out,
             &HhtOptions {
                 alpha,
-                fixed_step: Some(h),
+                step: StepControl {
+                    fixed_step: Some(h),
+                    ..Default::default()
+                },
                 // Newton exact for a linear system; stop at round-off.
-                newton_tol: 1e-9,
+                newton: NewtonControl {
+                    tol: 1e-9,
+                    ..NewtonControl::HHT
+                },
                 ..Default::default()
             },
         ),
@@ -133,10 +142,12 @@ fn dopri5_error_follows_the_tolerance() {
         let mut s = osc();
         let out = OutputSpec::uniform(0.0, 10.0, 500);
         let o = DopriOptions {
-            rtol: tol,
-            atol: tol,
-            atol_v: tol,
-            ..Default::default()
+            step: StepControl {
+                rtol: tol,
+                atol: tol,
+                atol_v: tol,
+                ..Default::default()
+            },
         };
         let r = dopri5(&mut s, 0.0, &[1.0], &[0.0], &out, &o).unwrap();
         let err = r
@@ -192,8 +203,14 @@ fn trapezoidal_rule_conserves_energy_and_alpha_dissipates() {
             &out,
             &HhtOptions {
                 alpha,
-                fixed_step: Some(h),
-                newton_tol: 1e-9,
+                step: StepControl {
+                    fixed_step: Some(h),
+                    ..Default::default()
+                },
+                newton: NewtonControl {
+                    tol: 1e-9,
+                    ..NewtonControl::HHT
+                },
                 ..Default::default()
             },
         )
@@ -304,10 +321,12 @@ fn explicit_and_implicit_agree_on_rub() {
         &z,
         &out,
         &DopriOptions {
-            rtol: 1e-9,
-            atol: 1e-13,
-            atol_v: 1e-10,
-            ..Default::default()
+            step: StepControl {
+                rtol: 1e-9,
+                atol: 1e-13,
+                atol_v: 1e-10,
+                ..Default::default()
+            },
         },
     )
     .unwrap();
@@ -322,9 +341,12 @@ fn explicit_and_implicit_agree_on_rub() {
         &out,
         &HhtOptions {
             alpha: 0.0,
-            rtol: 1e-7,
-            atol: 1e-12,
-            atol_v: 1e-9,
+            step: StepControl {
+                rtol: 1e-7,
+                atol: 1e-12,
+                atol_v: 1e-9,
+                ..Default::default()
+            },
             ..Default::default()
         },
     )
@@ -410,9 +432,12 @@ fn steady_state_equals_linear_unbalance_response() {
                 &out,
                 &HhtOptions {
                     alpha: -0.05,
-                    rtol,
-                    atol,
-                    atol_v: 1e-10,
+                    step: StepControl {
+                        rtol,
+                        atol,
+                        atol_v: 1e-10,
+                        ..Default::default()
+                    },
                     ..Default::default()
                 },
             )
@@ -424,10 +449,12 @@ fn steady_state_equals_linear_unbalance_response() {
                 &v0,
                 &out,
                 &DopriOptions {
-                    rtol,
-                    atol,
-                    atol_v: 1e-10,
-                    ..Default::default()
+                    step: StepControl {
+                        rtol,
+                        atol,
+                        atol_v: 1e-10,
+                        ..Default::default()
+                    },
                 },
             )
         }
@@ -491,10 +518,12 @@ fn energy_balance_with_rub_and_unbalance() {
         &z,
         &out,
         &DopriOptions {
-            rtol: 1e-10,
-            atol: 1e-14,
-            atol_v: 1e-11,
-            ..Default::default()
+            step: StepControl {
+                rtol: 1e-10,
+                atol: 1e-14,
+                atol_v: 1e-11,
+                ..Default::default()
+            },
         },
     )
     .unwrap();
@@ -555,9 +584,12 @@ fn blow_up_names_time_and_dof() {
                 &vec![0.0; n],
                 &out,
                 &HhtOptions {
-                    q_limit: 1e-3,
-                    rtol: 1e-4,
-                    atol: 1e-8,
+                    step: StepControl {
+                        q_limit: 1e-3,
+                        rtol: 1e-4,
+                        atol: 1e-8,
+                        ..Default::default()
+                    },
                     ..Default::default()
                 },
             )
@@ -569,10 +601,12 @@ fn blow_up_names_time_and_dof() {
                 &vec![0.0; n],
                 &out,
                 &DopriOptions {
-                    q_limit: 1e-3,
-                    rtol: 1e-4,
-                    atol: 1e-8,
-                    ..Default::default()
+                    step: StepControl {
+                        q_limit: 1e-3,
+                        rtol: 1e-4,
+                        atol: 1e-8,
+                        ..Default::default()
+                    },
                 },
             )
         };
@@ -712,10 +746,12 @@ fn rigid_rotor_on_sfd_has_two_stable_orbits() {
         .collect();
     let out = OutputSpec { times, dofs: None };
     let o = DopriOptions {
-        rtol: 1e-8,
-        atol: 1e-12,
-        atol_v: 1e-9,
-        ..Default::default()
+        step: StepControl {
+            rtol: 1e-8,
+            atol: 1e-12,
+            atol_v: 1e-9,
+            ..Default::default()
+        },
     };
     let orbit = |q0: [f64; 2], v0: [f64; 2]| -> (f64, f64) {
         let r = dopri5(&mut make(), 0.0, &q0, &v0, &out, &o).unwrap();
@@ -805,9 +841,12 @@ fn reduced_transient_approaches_the_full_model() {
     let out = OutputSpec::uniform(0.0, 0.1, 400).with_dofs(probe.to_vec());
     let o = HhtOptions {
         alpha: -0.05,
-        rtol: 1e-7,
-        atol: 1e-13,
-        atol_v: 1e-10,
+        step: StepControl {
+            rtol: 1e-7,
+            atol: 1e-13,
+            atol_v: 1e-10,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let z = vec![0.0; n];

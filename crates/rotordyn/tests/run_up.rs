@@ -7,6 +7,7 @@ use rotordyn::analysis::transient::{
 };
 use rotordyn::analysis::unbalance::{unbalance_response, Probe, Unbalance, UnbalanceOptions};
 use rotordyn::assembly::{Rotor, RotorSystem};
+use rotordyn::integrate::StepControl;
 use rotordyn::integrate::{SdirkOptions, SpeedProfile};
 use rotordyn::model::Model;
 use rotordyn::units::{rad_s_to_rpm, rpm_to_rad_s};
@@ -39,9 +40,12 @@ fn sweep(sys: &RotorSystem, from: f64, to: f64, secs: f64) -> TransientPost {
         },
         duration: secs,
         method: Method::Sdirk(SdirkOptions {
-            rtol: 1e-7,
-            atol: 1e-11,
-            atol_v: 1e-8,
+            step: StepControl {
+                rtol: 1e-7,
+                atol: 1e-11,
+                atol_v: 1e-8,
+                ..Default::default()
+            },
             ..Default::default()
         }),
         unbalances: vec![UNB],

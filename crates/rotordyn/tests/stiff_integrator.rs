@@ -14,6 +14,7 @@ use rotordyn::integrate::{
     dopri5, hht, sdirk, DopriOptions, FeOptions, FeTransient, HhtOptions, OutputSpec, SdirkOptions,
     SdirkScheme, SecondOrderSystem, SpeedProfile, TransientResult,
 };
+use rotordyn::integrate::{NewtonControl, StepControl};
 use rotordyn::model::{examples, Bearing, Disk, DofSelection, Model};
 use rotordyn::{Error, Result};
 
@@ -107,8 +108,14 @@ fn fixed_step_order_is_four() {
             };
             let o = SdirkOptions {
                 scheme,
-                fixed_step: Some(t1 / steps as f64),
-                newton_tol: 1e-10,
+                step: StepControl {
+                    fixed_step: Some(t1 / steps as f64),
+                    ..Default::default()
+                },
+                newton: NewtonControl {
+                    tol: 1e-10,
+                    ..NewtonControl::SDIRK
+                },
                 ..Default::default()
             };
             let mut s = osc();
@@ -139,9 +146,12 @@ fn error_follows_the_tolerance() {
             .map(|&rtol| {
                 let o = SdirkOptions {
                     scheme,
-                    rtol,
-                    atol: 1e-3 * rtol,
-                    atol_v: 1e-3 * rtol,
+                    step: StepControl {
+                        rtol,
+                        atol: 1e-3 * rtol,
+                        atol_v: 1e-3 * rtol,
+                        ..Default::default()
+                    },
                     ..Default::default()
                 };
                 let mut s = osc();
@@ -187,8 +197,14 @@ fn very_stiff_mode_is_damped_not_oscillating() {
     for scheme in SCHEMES {
         let o = SdirkOptions {
             scheme,
-            fixed_step: Some(0.01),
-            newton_tol: 1e-10,
+            step: StepControl {
+                fixed_step: Some(0.01),
+                ..Default::default()
+            },
+            newton: NewtonControl {
+                tol: 1e-10,
+                ..NewtonControl::SDIRK
+            },
             ..Default::default()
         };
         let mut s = make();
@@ -211,8 +227,14 @@ fn very_stiff_mode_is_damped_not_oscillating() {
     }
     let o = HhtOptions {
         alpha: 0.0,
-        fixed_step: Some(0.01),
-        newton_tol: 1e-10,
+        step: StepControl {
+            fixed_step: Some(0.01),
+            ..Default::default()
+        },
+        newton: NewtonControl {
+            tol: 1e-10,
+            ..NewtonControl::HHT
+        },
         ..Default::default()
     };
     let r = hht(&mut make(), 0.0, &[x0, y0], &[0.0, 0.0], &out, &o).unwrap();
@@ -230,9 +252,12 @@ fn stiff_mode_does_not_limit_the_step() {
     let mut s = Diag::new(&[1.0, 1.0], &[0.0, 1e3], &[1.0, 1e12]);
     let out = OutputSpec::uniform(0.0, 10.0, 50);
     let o = SdirkOptions {
-        rtol: 1e-6,
-        atol: 1e-9,
-        atol_v: 1e-9,
+        step: StepControl {
+            rtol: 1e-6,
+            atol: 1e-9,
+            atol_v: 1e-9,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let r = sdirk(&mut s, 0.0, &[1.0, 0.0], &[0.0, 0.0], &out, &o).unwrap();
@@ -251,7 +276,10 @@ fn blow_up_and_bad_options_are_errors() {
     let mut s = Diag::new(&[1.0], &[-2.0], &[100.0]);
     let out = OutputSpec::uniform(0.0, 50.0, 10);
     let o = SdirkOptions {
-        q_limit: 1e3,
+        step: StepControl {
+            q_limit: 1e3,
+            ..Default::default()
+        },
         ..Default::default()
     };
     match sdirk(&mut s, 0.0, &[1.0], &[0.0], &out, &o) {
@@ -266,15 +294,24 @@ fn blow_up_and_bad_options_are_errors() {
     }
     for bad in [
         SdirkOptions {
-            rtol: -1.0,
+            step: StepControl {
+                rtol: -1.0,
+                ..Default::default()
+            },
             ..Default::default()
         },
         SdirkOptions {
-            newton_max_iter: 0,
+            newton: NewtonControl {
+                max_iter: 0,
+                ..NewtonControl::SDIRK
+            },
             ..Default::default()
         },
         SdirkOptions {
-            newton_tol: f64::NAN,
+            newton: NewtonControl {
+                tol: f64::NAN,
+                ..NewtonControl::SDIRK
+            },
             ..Default::default()
         },
     ] {
@@ -375,17 +412,22 @@ fn agrees_with_dopri5_on_rub() {
     let z = vec![0.0; n];
     let mut fe = FeTransient::new(&sys, &opts, vec![rub(&sys)]).unwrap();
     let o = DopriOptions {
-        rtol: 1e-10,
-        atol: 1e-14,
-        atol_v: 1e-11,
-        ..Default::default()
+        step: StepControl {
+            rtol: 1e-10,
+            atol: 1e-14,
+            atol_v: 1e-11,
+            ..Default::default()
+        },
     };
     let rd = dopri5(&mut fe, 0.0, &z, &z, &out, &o).unwrap();
     let mut fe = FeTransient::new(&sys, &opts, vec![rub(&sys)]).unwrap();
     let o = SdirkOptions {
-        rtol: 1e-9,
-        atol: 1e-13,
-        atol_v: 1e-10,
+        step: StepControl {
+            rtol: 1e-9,
+            atol: 1e-13,
+            atol_v: 1e-10,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let rs = sdirk(&mut fe, 0.0, &z, &z, &out, &o).unwrap();
@@ -428,10 +470,12 @@ fn brsb_benchmark_error_follows_the_tolerance() {
     let out = OutputSpec::uniform(0.0, t1, 1);
     let z = vec![0.0; n];
     let dop = DopriOptions {
-        rtol: 1e-10,
-        atol: 1e-13,
-        atol_v: 1e-10,
-        ..Default::default()
+        step: StepControl {
+            rtol: 1e-10,
+            atol: 1e-13,
+            atol_v: 1e-10,
+            ..Default::default()
+        },
     };
     let rd = dopri5(&mut brsb(), 0.0, &z, &z, &out, &dop).unwrap();
     let qref = rd.q_row(1).to_vec();
@@ -439,9 +483,12 @@ fn brsb_benchmark_error_follows_the_tolerance() {
     let mut errs = Vec::new();
     for rtol in [1e-6, 1e-8] {
         let o = SdirkOptions {
-            rtol,
-            atol: 1e-3 * rtol,
-            atol_v: rtol,
+            step: StepControl {
+                rtol,
+                atol: 1e-3 * rtol,
+                atol_v: rtol,
+                ..Default::default()
+            },
             ..Default::default()
         };
         let r = sdirk(&mut brsb(), 0.0, &z, &z, &out, &o).unwrap();
@@ -485,16 +532,21 @@ fn transient_analysis_runs_sdirk_on_the_lumped_model() {
         run_with(&rotor, vec![], &o, &mut |_| {}).unwrap()
     };
     let rs = run(Method::Sdirk(SdirkOptions {
-        rtol: 1e-9,
-        atol: 1e-13,
-        atol_v: 1e-9,
+        step: StepControl {
+            rtol: 1e-9,
+            atol: 1e-13,
+            atol_v: 1e-9,
+            ..Default::default()
+        },
         ..Default::default()
     }));
     let rd = run(Method::Dopri(DopriOptions {
-        rtol: 1e-10,
-        atol: 1e-14,
-        atol_v: 1e-10,
-        ..Default::default()
+        step: StepControl {
+            rtol: 1e-10,
+            atol: 1e-14,
+            atol_v: 1e-10,
+            ..Default::default()
+        },
     }));
     assert_eq!(rs.result.method, "sdirk");
     let amp = rd.result.q.iter().fold(0.0f64, |m, x| m.max(x.abs()));

@@ -24,8 +24,8 @@ use crate::elements::nonlinear::NonlinearElement;
 use crate::error::{Error, Result};
 use crate::integrate::bladed::BladedTransient;
 use crate::integrate::{
-    dopri5, hht, sdirk, DopriOptions, FeOptions, FeTransient, HarmonicForce, HhtOptions,
-    OutputSpec, SdirkOptions, SecondOrderSystem, SpeedProfile, Stats, TransientResult,
+    DopriOptions, FeOptions, FeTransient, HarmonicForce, HhtOptions, Integrator, OutputSpec,
+    SdirkOptions, SecondOrderSystem, SpeedProfile, Stats, TransientResult,
 };
 
 /// Integrator of a transient run.
@@ -40,38 +40,35 @@ pub enum Method {
 }
 
 impl Method {
+    /// The integrator behind this choice.
+    pub fn integrator(&self) -> &dyn Integrator {
+        match self {
+            Method::Dopri(o) => o,
+            Method::Hht(o) => o,
+            Method::Sdirk(o) => o,
+        }
+    }
+
     /// Integrates `sys` from (t0, q0, v0) over the output times of `spec`.
-    pub fn integrate<S: SecondOrderSystem + ?Sized>(
+    pub fn integrate(
         &self,
-        sys: &mut S,
+        sys: &mut dyn SecondOrderSystem,
         t0: f64,
         q0: &[f64],
         v0: &[f64],
         spec: &OutputSpec,
     ) -> Result<TransientResult> {
-        match self {
-            Method::Dopri(o) => dopri5(sys, t0, q0, v0, spec, o),
-            Method::Hht(o) => hht(sys, t0, q0, v0, spec, o),
-            Method::Sdirk(o) => sdirk(sys, t0, q0, v0, spec, o),
-        }
+        self.integrator().integrate(sys, t0, q0, v0, spec)
     }
 
     /// Absolute displacement tolerance of the step control, m.
     pub fn atol(&self) -> f64 {
-        match self {
-            Method::Dopri(o) => o.atol,
-            Method::Hht(o) => o.atol,
-            Method::Sdirk(o) => o.atol,
-        }
+        self.integrator().step_control().atol
     }
 
     /// Short name, `dopri5`, `hht-alpha` or `sdirk`.
     pub fn name(&self) -> &'static str {
-        match self {
-            Method::Dopri(_) => "dopri5",
-            Method::Hht(_) => "hht-alpha",
-            Method::Sdirk(_) => "sdirk",
-        }
+        self.integrator().name()
     }
 }
 
@@ -551,8 +548,8 @@ fn finish(
 
 /// Integrates in up to 50 chunks of output times (restarting the integrator from the last
 /// full state), calling `progress` after each, and keeps the `record` columns.
-pub fn integrate_chunked<S: SecondOrderSystem + ?Sized>(
-    sys: &mut S,
+pub fn integrate_chunked(
+    sys: &mut dyn SecondOrderSystem,
     q0: &[f64],
     v0: &[f64],
     times: &[f64],
@@ -583,7 +580,7 @@ pub fn integrate_chunked<S: SecondOrderSystem + ?Sized>(
             times: chunk.to_vec(),
             dofs: None,
         };
-        let r = method.integrate(sys, t, &q, &v, &spec)?;
+        let r = method.integrate(&mut *sys, t, &q, &v, &spec)?;
         for k in 0..r.len() {
             out.push_full(r.times[k], r.q_row(k), r.v_row(k));
         }

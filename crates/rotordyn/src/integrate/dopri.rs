@@ -4,49 +4,15 @@
 //! Step control, initial step and dense output follow Hairer, Nørsett & Wanner, *Solving
 //! Ordinary Differential Equations I* (2nd ed., §II.4–II.6); see docs/theory/time-integration.md.
 
-use super::result::{
-    check_initial, check_state, check_step_limits, OutputSpec, Stats, StepLimits, TransientResult,
-};
-use super::SecondOrderSystem;
+use super::result::{check_initial, check_state, OutputSpec, Stats, TransientResult};
+use super::{SecondOrderSystem, StepControl};
 use crate::error::{Error, Result};
 
 /// Options of [`dopri5`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DopriOptions {
-    /// Relative tolerance.
-    pub rtol: f64,
-    /// Absolute tolerance on displacements (m or rad).
-    pub atol: f64,
-    /// Absolute tolerance on velocities (m/s or rad/s).
-    pub atol_v: f64,
-    /// First step, s (`None`: estimated from the initial derivatives).
-    pub h0: Option<f64>,
-    /// Smallest step allowed before the run is declared diverged, s.
-    pub h_min: f64,
-    /// Largest step, s.
-    pub h_max: f64,
-    /// Most steps (accepted + rejected) before giving up.
-    pub max_steps: usize,
-    /// Blow-up limit on |q_i| (m or rad).
-    pub q_limit: f64,
-    /// Fixed step size, s: no error control (for convergence studies).
-    pub fixed_step: Option<f64>,
-}
-
-impl Default for DopriOptions {
-    fn default() -> Self {
-        DopriOptions {
-            rtol: 1e-6,
-            atol: 1e-9,
-            atol_v: 1e-6,
-            h0: None,
-            h_min: 1e-14,
-            h_max: f64::INFINITY,
-            max_steps: 10_000_000,
-            q_limit: 1.0,
-            fixed_step: None,
-        }
-    }
+    /// Step-size control (`h0` `None`: estimated from the initial derivatives).
+    pub step: StepControl,
 }
 
 // Butcher tableau of Dormand & Prince (1980).
@@ -114,19 +80,7 @@ struct Work {
 }
 
 fn check_options(o: &DopriOptions) -> Result<()> {
-    check_step_limits(
-        "dopri5",
-        &StepLimits {
-            rtol: o.rtol,
-            atol: o.atol,
-            atol_v: o.atol_v,
-            h0: o.h0,
-            h_min: o.h_min,
-            h_max: o.h_max,
-            q_limit: o.q_limit,
-            fixed_step: o.fixed_step,
-        },
-    )
+    o.step.check("dopri5")
 }
 
 /// ẏ = [v, a(t, q, v)] at `y` into `k`.
@@ -149,8 +103,8 @@ impl Work {
         let n = self.n;
         let mut s = 0.0;
         for i in 0..2 * n {
-            let at = if i < n { o.atol } else { o.atol_v };
-            let sc = at + o.rtol * a[i].abs().max(b[i].abs());
+            let at = if i < n { o.step.atol } else { o.step.atol_v };
+            let sc = at + o.step.rtol * a[i].abs().max(b[i].abs());
             let r = x[i] / sc;
             s += r * r;
         }
@@ -187,7 +141,7 @@ pub fn dopri5<S: SecondOrderSystem + ?Sized>(
     let dofs = out.check(t0, n)?;
     let mut res = TransientResult::new("dopri5", sys, dofs, out.times.len());
     let mut stats = Stats::new();
-    check_state(sys, t0, q0, v0, opts.q_limit)?;
+    check_state(sys, t0, q0, v0, opts.step.q_limit)?;
 
     let m = 2 * n;
     let z = || vec![0.0; m];
@@ -216,7 +170,7 @@ pub fn dopri5<S: SecondOrderSystem + ?Sized>(
     stats.evaluations += 1;
 
     // Initial step (Hairer et al., §II.4).
-    let mut h = match (opts.fixed_step, opts.h0) {
+    let mut h = match (opts.step.fixed_step, opts.step.h0) {
         (Some(h), _) => h,
         (None, Some(h)) => h,
         (None, None) => {
@@ -227,7 +181,7 @@ pub fn dopri5<S: SecondOrderSystem + ?Sized>(
             } else {
                 0.01 * d0 / d1
             };
-            h0 = h0.min(opts.h_max).min(t_end - t0);
+            h0 = h0.min(opts.step.h_max).min(t_end - t0);
             for i in 0..m {
                 w.ytmp[i] = w.y[i] + h0 * w.k[0][i];
             }
@@ -247,7 +201,7 @@ pub fn dopri5<S: SecondOrderSystem + ?Sized>(
             (100.0 * h0).min(h1)
         }
     };
-    h = h.min(opts.h_max);
+    h = h.min(opts.step.h_max);
 
     // PI step-size controller constants (Hairer et al., §IV.2 / dopri5).
     let (safe, fac_lo, fac_hi, beta): (f64, f64, f64, f64) = (0.9, 0.2, 10.0, 0.04);
@@ -259,10 +213,10 @@ pub fn dopri5<S: SecondOrderSystem + ?Sized>(
     let total_steps = |s: &Stats| s.steps + s.rejected;
 
     while t < t_end {
-        if total_steps(&stats) >= opts.max_steps {
+        if total_steps(&stats) >= opts.step.max_steps {
             return Err(Error::Numerical(format!(
                 "dopri5: {} steps reached at t = {t:.6e} s before the end time {t_end} s (raise max_steps or check stiffness)",
-                opts.max_steps
+                opts.step.max_steps
             )));
         }
         // Last step when at most h (plus round-off of the accumulated time) remains.
@@ -294,17 +248,17 @@ pub fn dopri5<S: SecondOrderSystem + ?Sized>(
             }
             w.ytmp[i] = h * acc;
         }
-        let err = if opts.fixed_step.is_some() {
+        let err = if opts.step.fixed_step.is_some() {
             0.0
         } else {
             w.norm(&w.ytmp, &w.y, &w.ynew, opts)
         };
-        if !err.is_finite() && opts.fixed_step.is_none() {
+        if !err.is_finite() && opts.step.fixed_step.is_none() {
             // A stage overflowed: shrink hard and retry (blow-up is caught below if real).
             stats.rejected += 1;
             h *= fac_lo;
             last_rejected = true;
-            if h < opts.h_min {
+            if h < opts.step.h_min {
                 return Err(step_collapse(sys, t, h, &w, opts));
             }
             continue;
@@ -325,7 +279,7 @@ pub fn dopri5<S: SecondOrderSystem + ?Sized>(
                 w.r[4][i] = h * acc;
             }
             let t_new = if last { t_end } else { t + h };
-            check_state(sys, t_new, &w.ynew[..n], &w.ynew[n..], opts.q_limit)?;
+            check_state(sys, t_new, &w.ynew[..n], &w.ynew[n..], opts.step.q_limit)?;
             while next_out < out.times.len() && out.times[next_out] <= t_new {
                 let to = out.times[next_out];
                 let theta = ((to - t) / h).clamp(0.0, 1.0);
@@ -337,7 +291,7 @@ pub fn dopri5<S: SecondOrderSystem + ?Sized>(
             std::mem::swap(&mut w.y, &mut w.ynew);
             w.k.swap(0, 6);
             t = t_new;
-            if opts.fixed_step.is_none() {
+            if opts.step.fixed_step.is_none() {
                 let fac11 = err.max(1e-16).powf(expo);
                 let mut fac = fac11 / err_old.powf(beta);
                 fac = (1.0 / fac_hi).max((1.0 / fac_lo).min(fac / safe));
@@ -346,7 +300,7 @@ pub fn dopri5<S: SecondOrderSystem + ?Sized>(
                     hn = hn.min(h);
                 }
                 err_old = err.max(1e-4);
-                h = hn.min(opts.h_max);
+                h = hn.min(opts.step.h_max);
             }
             last_rejected = false;
         } else {
@@ -354,7 +308,7 @@ pub fn dopri5<S: SecondOrderSystem + ?Sized>(
             let fac11 = err.powf(expo);
             h /= (1.0 / fac_lo).min(fac11 / safe);
             last_rejected = true;
-            if h < opts.h_min {
+            if h < opts.step.h_min {
                 return Err(step_collapse(sys, t, h, &w, opts));
             }
         }
@@ -375,8 +329,8 @@ fn step_collapse<S: SecondOrderSystem + ?Sized>(
     let n = w.n;
     let mut worst = (0usize, -1.0f64);
     for i in 0..2 * n {
-        let at = if i < n { o.atol } else { o.atol_v };
-        let e = (w.ytmp[i] / (at + o.rtol * w.y[i].abs())).abs();
+        let at = if i < n { o.step.atol } else { o.step.atol_v };
+        let e = (w.ytmp[i] / (at + o.step.rtol * w.y[i].abs())).abs();
         let e = if e.is_finite() { e } else { f64::INFINITY };
         if e > worst.1 {
             worst = (i, e);
@@ -393,7 +347,7 @@ fn step_collapse<S: SecondOrderSystem + ?Sized>(
         value: w.y[worst.0],
         reason: format!(
             "step size {h:.3e} s fell below h_min = {:.3e} s (stiff or singular)",
-            o.h_min
+            o.step.h_min
         ),
     }
 }
@@ -447,10 +401,12 @@ mod tests {
     fn dense_output_is_accurate_between_steps() {
         let out = OutputSpec::uniform(0.0, 10.0, 1000);
         let o = DopriOptions {
-            rtol: 1e-10,
-            atol: 1e-12,
-            atol_v: 1e-12,
-            ..Default::default()
+            step: StepControl {
+                rtol: 1e-10,
+                atol: 1e-12,
+                atol_v: 1e-12,
+                ..Default::default()
+            },
         };
         let r = dopri5(&mut Osc, 0.0, &[1.0], &[0.0], &out, &o).unwrap();
         assert_eq!(r.len(), 1001);
@@ -470,8 +426,10 @@ mod tests {
     fn bad_options_are_rejected() {
         let out = OutputSpec::uniform(0.0, 1.0, 10);
         let o = DopriOptions {
-            rtol: -1.0,
-            ..Default::default()
+            step: StepControl {
+                rtol: -1.0,
+                ..Default::default()
+            },
         };
         assert!(dopri5(&mut Osc, 0.0, &[1.0], &[0.0], &out, &o).is_err());
         let bad = OutputSpec {

@@ -7,11 +7,8 @@
 //! α ∈ [−1/3, 0], β = (1 − α)²/4, γ = ½ − α. For a linear system this is exactly the
 //! original HHT-α scheme. Details and the error estimate: docs/theory/time-integration.md.
 
-use super::result::{
-    check_initial, check_state, check_step_limits, positive, OutputSpec, Stats, StepLimits,
-    TransientResult,
-};
-use super::SecondOrderSystem;
+use super::result::{check_initial, check_state, OutputSpec, Stats, TransientResult};
+use super::{NewtonControl, SecondOrderSystem, StepControl};
 use crate::error::{Error, Result};
 
 /// Options of [`hht`].
@@ -19,29 +16,11 @@ use crate::error::{Error, Result};
 pub struct HhtOptions {
     /// Numerical dissipation parameter α ∈ [−1/3, 0] (0: trapezoidal rule, no dissipation).
     pub alpha: f64,
-    /// Relative tolerance of the local error estimate.
-    pub rtol: f64,
-    /// Absolute tolerance on displacements (m or rad).
-    pub atol: f64,
-    /// Absolute tolerance on velocities (m/s or rad/s), used by the Newton stopping test.
-    pub atol_v: f64,
-    /// First step, s (`None`: 1/1000 of the run, at most `h_max`).
-    pub h0: Option<f64>,
-    /// Smallest step before the run is declared diverged, s.
-    pub h_min: f64,
-    /// Largest step, s.
-    pub h_max: f64,
-    /// Most steps (accepted + rejected).
-    pub max_steps: usize,
-    /// Blow-up limit on |q_i| (m or rad).
-    pub q_limit: f64,
-    /// Fixed step, s: no error control (a Newton failure still halves that step).
-    pub fixed_step: Option<f64>,
-    /// Newton iterations allowed per attempt.
-    pub newton_max_iter: usize,
-    /// Newton stopping test: the scaled correction (in units of the tolerances), or the error
-    /// left after it as estimated from the contraction rate, below this.
-    pub newton_tol: f64,
+    /// Step-size control (`atol_v` enters the Newton stopping test; `h0` `None`: 1/1000 of
+    /// the run, at most `h_max`; a fixed step still halves on a Newton failure).
+    pub step: StepControl,
+    /// Newton iterations per step.
+    pub newton: NewtonControl,
     /// Lagged forces (the scheme of ROSS's Newmark integration): the nonlinear forces of each
     /// step are those of the state at its start, so a step is one linear solve with a
     /// Newton matrix that leaves the nonlinear Jacobians out (factored once at a fixed step
@@ -53,17 +32,8 @@ impl Default for HhtOptions {
     fn default() -> Self {
         HhtOptions {
             alpha: -0.05,
-            rtol: 1e-6,
-            atol: 1e-9,
-            atol_v: 1e-6,
-            h0: None,
-            h_min: 1e-14,
-            h_max: f64::INFINITY,
-            max_steps: 10_000_000,
-            q_limit: 1.0,
-            fixed_step: None,
-            newton_max_iter: 8,
-            newton_tol: 1e-3,
+            step: StepControl::default(),
+            newton: NewtonControl::HHT,
             lagged_force: false,
         }
     }
@@ -76,24 +46,8 @@ fn check_options(o: &HhtOptions) -> Result<()> {
             o.alpha
         )));
     }
-    check_step_limits(
-        "hht",
-        &StepLimits {
-            rtol: o.rtol,
-            atol: o.atol,
-            atol_v: o.atol_v,
-            h0: o.h0,
-            h_min: o.h_min,
-            h_max: o.h_max,
-            q_limit: o.q_limit,
-            fixed_step: o.fixed_step,
-        },
-    )?;
-    positive("hht", "newton_tol", o.newton_tol)?;
-    if o.newton_max_iter == 0 {
-        return Err(Error::Argument("hht: newton_max_iter must be ≥ 1".into()));
-    }
-    Ok(())
+    o.step.check("hht")?;
+    o.newton.check("hht")
 }
 
 /// Work buffers of one run.
@@ -159,7 +113,7 @@ fn run<S: SecondOrderSystem + ?Sized>(
     let dofs = out.check(t0, n)?;
     let mut res = TransientResult::new("hht-alpha", sys, dofs, out.times.len());
     let mut stats = Stats::new();
-    check_state(sys, t0, q0, v0, opts.q_limit)?;
+    check_state(sys, t0, q0, v0, opts.step.q_limit)?;
     let t_end = *out.times.last().expect("checked non-empty");
     let mut next_out = 0;
     while next_out < out.times.len() && out.times[next_out] <= t0 {
@@ -191,11 +145,11 @@ fn run<S: SecondOrderSystem + ?Sized>(
     };
     let (mut qo, mut vo) = (z(), z());
     let recorded = res.dofs.clone();
-    let mut h = match (opts.fixed_step, opts.h0) {
+    let mut h = match (opts.step.fixed_step, opts.step.h0) {
         (Some(h), _) | (None, Some(h)) => h,
         (None, None) => (t_end - t0) / 1000.0,
     }
-    .min(opts.h_max);
+    .min(opts.step.h_max);
     let h_nominal = h;
     let mut factored_h = f64::NAN;
     let mut t = t0;
@@ -209,10 +163,10 @@ fn run<S: SecondOrderSystem + ?Sized>(
     let mut lagged_at = f64::NAN;
 
     while t < t_end {
-        if stats.steps + stats.rejected >= opts.max_steps {
+        if stats.steps + stats.rejected >= opts.step.max_steps {
             return Err(Error::Numerical(format!(
                 "hht: {} steps reached at t = {t:.6e} s before the end time {t_end} s",
-                opts.max_steps
+                opts.step.max_steps
             )));
         }
         // Last step when at most h (plus round-off of the accumulated time) remains.
@@ -260,7 +214,7 @@ fn run<S: SecondOrderSystem + ?Sized>(
         let mut outcome = Newton::Failed(0);
         'attempts: for _attempt in 0..2 {
             let mut prev = f64::INFINITY;
-            for it in 0..opts.newton_max_iter {
+            for it in 0..opts.newton.max_iter {
                 sys.residual(ta, &w.qa, &w.va, &w.a1, &mut w.r)?;
                 stats.evaluations += 1;
                 for ri in w.r.iter_mut() {
@@ -298,7 +252,7 @@ fn run<S: SecondOrderSystem + ?Sized>(
                 if it > 0 && theta < 1.0 {
                     eta = theta / (1.0 - theta);
                 }
-                if corr <= opts.newton_tol || eta * corr <= opts.newton_tol {
+                if corr <= opts.newton.tol || eta * corr <= opts.newton.tol {
                     outcome = Newton::Converged;
                     break 'attempts;
                 }
@@ -330,27 +284,27 @@ fn run<S: SecondOrderSystem + ?Sized>(
             stats.newton_failures += 1;
             h *= 0.5;
             last_rejected = true;
-            if h < opts.h_min {
+            if h < opts.step.h_min {
                 return Err(Error::Diverged {
                     time: t,
                     dof: sys.dof_name(i),
                     value: q[i],
                     reason: format!(
                         "Newton iterations fail even with step {h:.3e} s < h_min = {:.3e} s",
-                        opts.h_min
+                        opts.step.h_min
                     ),
                 });
             }
             continue;
         }
         // Local error estimate (β − 1/6) h² (a₁ − a) on the displacements.
-        let err = if opts.fixed_step.is_some() {
+        let err = if opts.step.fixed_step.is_some() {
             0.0
         } else {
             let c = (beta - 1.0 / 6.0).abs().max(1.0 / 12.0) * h * h;
             let mut s = 0.0;
             for i in 0..n {
-                let sc = opts.atol + opts.rtol * q[i].abs().max(w.q1[i].abs());
+                let sc = opts.step.atol + opts.step.rtol * q[i].abs().max(w.q1[i].abs());
                 let e = c * (w.a1[i] - a[i]) / sc;
                 s += e * e;
             }
@@ -365,21 +319,21 @@ fn run<S: SecondOrderSystem + ?Sized>(
             };
             h *= fac;
             last_rejected = true;
-            if h < opts.h_min {
+            if h < opts.step.h_min {
                 return Err(Error::Diverged {
                     time: t,
                     dof: sys.dof_name(0),
                     value: q[0],
                     reason: format!(
                         "step size {h:.3e} s fell below h_min = {:.3e} s",
-                        opts.h_min
+                        opts.step.h_min
                     ),
                 });
             }
             continue;
         }
         let t_new = if last { t_end } else { t + h };
-        check_state(sys, t_new, &w.q1, &w.v1, opts.q_limit)?;
+        check_state(sys, t_new, &w.q1, &w.v1, opts.step.q_limit)?;
         // Cubic Hermite dense output: q from (q, v), v from (v, a) at both ends.
         while next_out < out.times.len() && out.times[next_out] <= t_new {
             let to = out.times[next_out];
@@ -401,7 +355,7 @@ fn run<S: SecondOrderSystem + ?Sized>(
         std::mem::swap(&mut v, &mut w.v1);
         std::mem::swap(&mut a, &mut w.a1);
         t = t_new;
-        h = if opts.fixed_step.is_some() {
+        h = if opts.step.fixed_step.is_some() {
             h_nominal
         } else {
             let fac = if err > 0.0 {
@@ -412,7 +366,7 @@ fn run<S: SecondOrderSystem + ?Sized>(
             // Keep the factorisation when the change would be small (modified Newton).
             let fac = if (0.9..=1.2).contains(&fac) { 1.0 } else { fac };
             let fac = if last_rejected { fac.min(1.0) } else { fac };
-            (h * fac).min(opts.h_max)
+            (h * fac).min(opts.step.h_max)
         };
         last_rejected = false;
     }
@@ -432,8 +386,8 @@ fn newton_share<'a>(
         .zip(w.q1.iter().zip(&w.v1))
         .enumerate()
         .map(move |(i, (d, (q1, v1)))| {
-            let eq = cq * d / (o.atol + o.rtol * q1.abs());
-            let ev = cv * d / (o.atol_v + o.rtol * v1.abs());
+            let eq = cq * d / (o.step.atol + o.step.rtol * q1.abs());
+            let ev = cv * d / (o.step.atol_v + o.step.rtol * v1.abs());
             (i, eq * eq + ev * ev)
         })
 }
@@ -442,8 +396,8 @@ fn newton_share<'a>(
 /// divisions vectorise and the additions do not form one dependency chain).
 fn newton_sum(w: &Work, o: &HhtOptions, cq: f64, cv: f64) -> f64 {
     let share = |d: f64, q1: f64, v1: f64| {
-        let eq = cq * d / (o.atol + o.rtol * q1.abs());
-        let ev = cv * d / (o.atol_v + o.rtol * v1.abs());
+        let eq = cq * d / (o.step.atol + o.step.rtol * q1.abs());
+        let ev = cv * d / (o.step.atol_v + o.step.rtol * v1.abs());
         eq * eq + ev * ev
     };
     let (r, q1, v1) = (

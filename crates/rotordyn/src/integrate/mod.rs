@@ -7,7 +7,9 @@
 
 use crate::error::Result;
 
+mod control;
 mod speed;
+pub use control::{NewtonControl, StepControl};
 pub use speed::SpeedProfile;
 pub mod bladed;
 pub mod dopri;
@@ -22,6 +24,50 @@ pub use hht::{hht, HhtOptions};
 pub use reduction::{required_dofs, CraigBampton};
 pub use result::{OutputSpec, Stats, TransientResult};
 pub use sdirk::{sdirk, SdirkOptions, SdirkScheme};
+
+/// An integration method with its settings ([`DopriOptions`], [`HhtOptions`],
+/// [`SdirkOptions`]): integrates any [`SecondOrderSystem`] from a state over output times.
+pub trait Integrator {
+    /// Short name: `dopri5`, `hht-alpha`, `sdirk`.
+    fn name(&self) -> &'static str;
+    /// The step-size control (tolerances, step limits).
+    fn step_control(&self) -> &StepControl;
+    /// Integrates `sys` from `t0`, state (`q0`, `v0`), sampling the solution at `out.times`.
+    fn integrate(
+        &self,
+        sys: &mut dyn SecondOrderSystem,
+        t0: f64,
+        q0: &[f64],
+        v0: &[f64],
+        out: &OutputSpec,
+    ) -> Result<TransientResult>;
+}
+
+macro_rules! integrator {
+    ($opts:ty, $name:literal, $f:ident) => {
+        impl Integrator for $opts {
+            fn name(&self) -> &'static str {
+                $name
+            }
+            fn step_control(&self) -> &StepControl {
+                &self.step
+            }
+            fn integrate(
+                &self,
+                sys: &mut dyn SecondOrderSystem,
+                t0: f64,
+                q0: &[f64],
+                v0: &[f64],
+                out: &OutputSpec,
+            ) -> Result<TransientResult> {
+                $f(sys, t0, q0, v0, out, self)
+            }
+        }
+    };
+}
+integrator!(DopriOptions, "dopri5", dopri5);
+integrator!(HhtOptions, "hht-alpha", hht);
+integrator!(SdirkOptions, "sdirk", sdirk);
 
 /// A second-order system to integrate: residual r(t, q, v, a) = M a − F(t, q, v).
 ///

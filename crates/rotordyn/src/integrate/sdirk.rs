@@ -10,11 +10,8 @@
 //! The methods are stiffly accurate: the step's solution is the last stage.
 //! Details: docs/theory/time-integration.md.
 
-use super::result::{
-    check_initial, check_state, check_step_limits, positive, OutputSpec, Stats, StepLimits,
-    TransientResult,
-};
-use super::SecondOrderSystem;
+use super::result::{check_initial, check_state, OutputSpec, Stats, TransientResult};
+use super::{NewtonControl, SecondOrderSystem, StepControl};
 use crate::error::{Error, Result};
 
 mod dense;
@@ -31,29 +28,11 @@ const HOLD_LO: f64 = 0.9;
 pub struct SdirkOptions {
     /// The 4(3) pair.
     pub scheme: SdirkScheme,
-    /// Relative tolerance of the local error estimate.
-    pub rtol: f64,
-    /// Absolute tolerance on displacements (m or rad).
-    pub atol: f64,
-    /// Absolute tolerance on velocities (m/s or rad/s).
-    pub atol_v: f64,
-    /// First step, s (`None`: 1/1000 of the run, at most `h_max`).
-    pub h0: Option<f64>,
-    /// Smallest step before the run is declared diverged, s.
-    pub h_min: f64,
-    /// Largest step, s.
-    pub h_max: f64,
-    /// Most steps (accepted + rejected).
-    pub max_steps: usize,
-    /// Blow-up limit on |q_i| (m or rad).
-    pub q_limit: f64,
-    /// Fixed step, s: no error control (a Newton failure still shrinks that step).
-    pub fixed_step: Option<f64>,
-    /// Newton iterations allowed per stage and matrix.
-    pub newton_max_iter: usize,
-    /// Newton stopping test: the scaled stage correction (in units of the tolerances), or
-    /// the error left after it as estimated from the contraction rate, below this.
-    pub newton_tol: f64,
+    /// Step-size control (`h0` `None`: 1/1000 of the run, at most `h_max`; a fixed step
+    /// still shrinks on a Newton failure).
+    pub step: StepControl,
+    /// Newton iterations per stage and matrix.
+    pub newton: NewtonControl,
     /// Keep the Newton matrix of a step size h₀ for steps h with |h/h₀ − 1| ≤ this (the
     /// iteration still converges to the exact stage, only slower; 0, the default:
     /// refactorise whenever h changes, fastest on the stiff bladed benchmark).
@@ -64,45 +43,21 @@ impl Default for SdirkOptions {
     fn default() -> Self {
         SdirkOptions {
             scheme: SdirkScheme::default(),
-            rtol: 1e-6,
-            atol: 1e-9,
-            atol_v: 1e-6,
-            h0: None,
-            h_min: 1e-14,
-            h_max: f64::INFINITY,
-            max_steps: 10_000_000,
-            q_limit: 1.0,
-            fixed_step: None,
-            newton_max_iter: 7,
-            newton_tol: 0.1,
+            step: StepControl::default(),
+            newton: NewtonControl::SDIRK,
             jacobian_reuse: 0.0,
         }
     }
 }
 
 fn check_options(o: &SdirkOptions) -> Result<()> {
-    check_step_limits(
-        "sdirk",
-        &StepLimits {
-            rtol: o.rtol,
-            atol: o.atol,
-            atol_v: o.atol_v,
-            h0: o.h0,
-            h_min: o.h_min,
-            h_max: o.h_max,
-            q_limit: o.q_limit,
-            fixed_step: o.fixed_step,
-        },
-    )?;
-    positive("sdirk", "newton_tol", o.newton_tol)?;
+    o.step.check("sdirk")?;
+    o.newton.check("sdirk")?;
     if !(0.0..1.0).contains(&o.jacobian_reuse) {
         return Err(Error::Argument(format!(
             "sdirk: jacobian_reuse = {}: must lie in [0, 1)",
             o.jacobian_reuse
         )));
-    }
-    if o.newton_max_iter == 0 {
-        return Err(Error::Argument("sdirk: newton_max_iter must be ≥ 1".into()));
     }
     Ok(())
 }
@@ -173,7 +128,7 @@ fn solve_stage<S: SecondOrderSystem + ?Sized>(
     };
     for _attempt in 0..2 {
         let mut prev = f64::INFINITY;
-        for it in 0..o.newton_max_iter {
+        for it in 0..o.newton.max_iter {
             sys.residual(ti, &w.qs[i], &w.vs[i], &w.acc[i], &mut w.r)?;
             stats.evaluations += 1;
             // The solve is linear and rounding is sign-symmetric: solving with r and
@@ -190,8 +145,8 @@ fn solve_stage<S: SecondOrderSystem + ?Sized>(
             {
                 let d = -dn;
                 *ak += d;
-                let eq = hg * hg * d / (o.atol + o.rtol * qk.abs());
-                let ev = hg * d / (o.atol_v + o.rtol * vk.abs());
+                let eq = hg * hg * d / (o.step.atol + o.step.rtol * qk.abs());
+                let ev = hg * d / (o.step.atol_v + o.step.rtol * vk.abs());
                 s += eq * eq + ev * ev;
                 *vk = vh + hg * *ak;
                 *qk = qh + hg * *vk;
@@ -204,7 +159,7 @@ fn solve_stage<S: SecondOrderSystem + ?Sized>(
             if it > 0 && theta < 1.0 {
                 ns.eta = theta / (1.0 - theta);
             }
-            if corr <= o.newton_tol || ns.eta * corr <= o.newton_tol {
+            if corr <= o.newton.tol || ns.eta * corr <= o.newton.tol {
                 // Relax the carried estimate for the next stage (it may be optimistic).
                 ns.eta = ns.eta.max(f64::EPSILON).powf(0.8);
                 return Ok(Ok(()));
@@ -245,7 +200,7 @@ pub fn sdirk<S: SecondOrderSystem + ?Sized>(
     let dofs = out.check(t0, n)?;
     let mut res = TransientResult::new("sdirk", sys, dofs, out.times.len());
     let mut stats = Stats::new();
-    check_state(sys, t0, q0, v0, opts.q_limit)?;
+    check_state(sys, t0, q0, v0, opts.step.q_limit)?;
     let t_end = *out.times.last().expect("checked non-empty");
     let mut next_out = 0;
     while next_out < out.times.len() && out.times[next_out] <= t0 {
@@ -276,11 +231,11 @@ pub fn sdirk<S: SecondOrderSystem + ?Sized>(
     let (mut qo, mut vo) = (z(), z());
     // Acceleration slope from the last step, for the stage predictors.
     let mut slope = z();
-    let mut h = match (opts.fixed_step, opts.h0) {
+    let mut h = match (opts.step.fixed_step, opts.step.h0) {
         (Some(h), _) | (None, Some(h)) => h,
         (None, None) => (t_end - t0) / 1000.0,
     }
-    .min(opts.h_max);
+    .min(opts.step.h_max);
     let h_nominal = h;
     let mut ns = NewtonState {
         factored_h: f64::NAN,
@@ -294,10 +249,10 @@ pub fn sdirk<S: SecondOrderSystem + ?Sized>(
     let d: Vec<f64> = (0..s).map(|j| tab.b[j] - tab.bhat[j]).collect();
 
     while t < t_end {
-        if stats.steps + stats.rejected >= opts.max_steps {
+        if stats.steps + stats.rejected >= opts.step.max_steps {
             return Err(Error::Numerical(format!(
                 "sdirk: {} steps reached at t = {t:.6e} s before the end time {t_end} s",
-                opts.max_steps
+                opts.step.max_steps
             )));
         }
         let last = t_end - t <= h * (1.0 + 1e-6);
@@ -306,7 +261,7 @@ pub fn sdirk<S: SecondOrderSystem + ?Sized>(
         }
         let hg = h * tab.gamma;
         for k in 0..n {
-            w.wq[k] = hg * hg / (opts.atol + opts.rtol * q[k].abs());
+            w.wq[k] = hg * hg / (opts.step.atol + opts.step.rtol * q[k].abs());
         }
         ns.fresh = false;
         if last_rejected {
@@ -370,21 +325,21 @@ pub fn sdirk<S: SecondOrderSystem + ?Sized>(
             stats.newton_failures += 1;
             h *= 0.25;
             last_rejected = true;
-            if h < opts.h_min {
+            if h < opts.step.h_min {
                 return Err(Error::Diverged {
                     time: t,
                     dof: sys.dof_name(k),
                     value: q[k],
                     reason: format!(
                         "Newton iterations fail even with step {h:.3e} s < h_min = {:.3e} s",
-                        opts.h_min
+                        opts.step.h_min
                     ),
                 });
             }
             continue;
         }
         // Stiffly accurate: the solution is the last stage. Error h Σ (b − b̂) (V, A).
-        let (err, worst) = if opts.fixed_step.is_some() {
+        let (err, worst) = if opts.step.fixed_step.is_some() {
             (0.0, 0)
         } else {
             // q̂, v̂ are free here: the error vectors go there.
@@ -397,8 +352,10 @@ pub fn sdirk<S: SecondOrderSystem + ?Sized>(
             let (q1, v1) = (&w.qs[s - 1], &w.vs[s - 1]);
             let (mut sum, mut worst) = (0.0, (0usize, -1.0f64));
             for k in 0..n {
-                let eq = w.qhat[k] / (opts.atol + opts.rtol * q[k].abs().max(q1[k].abs()));
-                let ev = w.vhat[k] / (opts.atol_v + opts.rtol * v[k].abs().max(v1[k].abs()));
+                let eq =
+                    w.qhat[k] / (opts.step.atol + opts.step.rtol * q[k].abs().max(q1[k].abs()));
+                let ev =
+                    w.vhat[k] / (opts.step.atol_v + opts.step.rtol * v[k].abs().max(v1[k].abs()));
                 let e = eq * eq + ev * ev;
                 sum += e;
                 if e.is_nan() || e > worst.1 {
@@ -415,14 +372,14 @@ pub fn sdirk<S: SecondOrderSystem + ?Sized>(
                 0.2
             };
             last_rejected = true;
-            if h < opts.h_min {
+            if h < opts.step.h_min {
                 return Err(Error::Diverged {
                     time: t,
                     dof: sys.dof_name(worst),
                     value: q[worst],
                     reason: format!(
                         "step size {h:.3e} s fell below h_min = {:.3e} s",
-                        opts.h_min
+                        opts.step.h_min
                     ),
                 });
             }
@@ -430,7 +387,7 @@ pub fn sdirk<S: SecondOrderSystem + ?Sized>(
         }
         let t_new = if last { t_end } else { t + h };
         let (q1, v1, a1) = (&w.qs[s - 1], &w.vs[s - 1], &w.acc[s - 1]);
-        check_state(sys, t_new, q1, v1, opts.q_limit)?;
+        check_state(sys, t_new, q1, v1, opts.step.q_limit)?;
         while next_out < out.times.len() && out.times[next_out] <= t_new {
             let to = out.times[next_out];
             let th = ((to - t) / h).clamp(0.0, 1.0);
@@ -446,7 +403,7 @@ pub fn sdirk<S: SecondOrderSystem + ?Sized>(
         v.copy_from_slice(v1);
         a.copy_from_slice(a1);
         t = t_new;
-        h = if opts.fixed_step.is_some() {
+        h = if opts.step.fixed_step.is_some() {
             h_nominal
         } else {
             // PI controller (exponents 0.7/4 and 0.4/4 for the order-3 estimate).
@@ -464,7 +421,7 @@ pub fn sdirk<S: SecondOrderSystem + ?Sized>(
             };
             let fac = if last_rejected { fac.min(1.0) } else { fac };
             err_old = err.max(1e-4);
-            (h * fac).min(opts.h_max)
+            (h * fac).min(opts.step.h_max)
         };
         last_rejected = false;
     }

@@ -44,8 +44,11 @@ fn adaptive_run_meets_the_tolerance() {
     let out = OutputSpec::uniform(0.0, 10.0, 200);
     let o = HhtOptions {
         alpha: -0.1,
-        rtol: 1e-7,
-        atol: 1e-9,
+        step: StepControl {
+            rtol: 1e-7,
+            atol: 1e-9,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let r = hht(&mut Osc { s: 0.0 }, 0.0, &[1.0], &[0.0], &out, &o).unwrap();
