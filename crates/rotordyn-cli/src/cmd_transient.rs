@@ -21,11 +21,27 @@ pub struct TransientArgs {
     /// Model file (native or ROSS; finite-element, bladed or lumped).
     model: PathBuf,
     /// Constant rotor speed (rpm by default; suffixes rpm, rad/s, hz).
-    #[arg(long, conflicts_with = "run_up")]
+    #[arg(long, conflicts_with_all = ["run_up", "profile"])]
     speed: Option<String>,
-    /// Linear run-up (or coast-down) FROM:TO over --duration (a unit on TO alone applies to FROM).
-    #[arg(long, value_name = "FROM:TO")]
+    /// Linear run-up (or coast-down) FROM:TO over --duration (a unit on either end alone applies to the other).
+    #[arg(long, value_name = "FROM:TO", conflicts_with = "profile")]
     run_up: Option<String>,
+    /// Piecewise speed profile of ramps and holds, e.g. 0:3000rpm@10s,hold@5s,3000:1000rpm@8s
+    /// (FROM:TO@TIME, TO@TIME from the previous end, hold@TIME); the run lasts the profile
+    /// unless --duration says otherwise (the last speed is then held).
+    #[arg(long, value_name = "SEGMENTS")]
+    profile: Option<String>,
+    /// Start from a state file (the final_state.json a run writes with --out): positions and
+    /// velocities of every coordinate, time and rotor angle, so the run continues that one.
+    #[arg(long, value_name = "FILE", conflicts_with = "from_hb")]
+    initial: Option<PathBuf>,
+    /// Start on the harmonic-balance periodic orbit at the run's constant --speed, at t = 0
+    /// of the orbit (finite-element rotors without blade rows).
+    #[arg(long)]
+    from_hb: bool,
+    /// Harmonics of the --from-hb orbit, 1 to 64.
+    #[arg(long, default_value_t = 8, value_parser = crate::parse::count_in::<1, 64>, requires = "from_hb")]
+    hb_harmonics: usize,
     /// Length of the run in seconds, e.g. 2s, 500ms or 2.
     #[arg(long, conflicts_with = "revs")]
     duration: Option<String>,
@@ -107,7 +123,7 @@ pub struct TransientArgs {
 }
 
 /// Parses a duration in seconds: `2`, `2s`, `500ms`, `10us`.
-fn parse_seconds(text: &str, arg: &str) -> Result<f64> {
+pub(crate) fn parse_seconds(text: &str, arg: &str) -> Result<f64> {
     let t = text.trim().to_ascii_lowercase();
     let (num, scale) = if let Some(n) = t.strip_suffix("ms") {
         (n, 1e-3)
@@ -136,10 +152,7 @@ fn check_work(a: &TransientArgs, speed: &SpeedProfile, duration: f64) -> Result<
     if a.force {
         return Ok(());
     }
-    let top = match *speed {
-        SpeedProfile::Constant(w) => w,
-        SpeedProfile::Linear { from, to, .. } => from.max(to),
-    };
+    let top = speed.max_speed(duration);
     let samples = duration * top / (2.0 * std::f64::consts::PI) * a.samples_per_rev as f64;
     if duration > MAX_DURATION_S {
         bail!(
@@ -197,7 +210,26 @@ fn profile(a: &TransientArgs) -> Result<(SpeedProfile, f64)> {
             }
             Ok((SpeedProfile::Linear { from, to, duration }, duration))
         }
-        (None, None) => bail!("give --speed SPEED or --run-up FROM:TO"),
+        (None, None) => {
+            let Some(text) = &a.profile else {
+                bail!("give --speed SPEED or --run-up FROM:TO, or --profile SEGMENTS");
+            };
+            if a.revs.is_some() {
+                bail!("--revs needs a constant --speed; a --profile lasts its segments (or --duration)");
+            }
+            let p = crate::profile::parse_profile(text)?;
+            let duration = match &a.duration {
+                Some(d) => parse_seconds(d, "--duration")?,
+                None => p.duration(),
+            };
+            let sp = SpeedProfile::Piecewise(p);
+            if !(sp.max_speed(duration) > 0.0) {
+                bail!(
+                    "--profile '{text}': the rotor must turn (a speed > 0) at some time of the run"
+                );
+            }
+            Ok((sp, duration))
+        }
         (Some(_), Some(_)) => bail!("--speed and --run-up exclude each other"),
     }
 }
@@ -382,6 +414,7 @@ pub fn run(a: &TransientArgs) -> Result<()> {
         gravity: a.gravity,
         nodes: a.nodes.clone(),
         signals: signal_specs(a)?,
+        start: start(a)?,
     };
     let run = simulate(&rotor, &opts)?;
     for w in &run.warnings {
@@ -399,17 +432,54 @@ pub fn run(a: &TransientArgs) -> Result<()> {
         if let Some(o) = v.as_object_mut() {
             o.insert("absolute_tolerance_m".into(), atol.into());
             o.insert("absolute_tolerance_from".into(), atol_from.into());
+            o.insert("start".into(), serde_json::to_value(&run.start)?);
         }
         print_json(&v)?;
     } else {
         out!("{}", transient_out::transient_table(&post.summary));
         outln!("absolute tolerance {atol:e} m ({atol_from})");
+        outln!("{}", start_text(&run.start));
     }
     if let Some(dir) = &a.output.out {
         out_dir(dir)?;
         transient_out::write_transient(dir, &run, &post, a.binary)?;
     }
     Ok(())
+}
+
+/// The start state asked for by `--initial` or `--from-hb`.
+fn start(a: &TransientArgs) -> Result<transient::Start> {
+    if let Some(path) = &a.initial {
+        let state = transient::RunState::read(path).context("--initial")?;
+        return Ok(transient::Start::State {
+            state,
+            origin: path.display().to_string(),
+        });
+    }
+    if a.from_hb {
+        return Ok(transient::Start::Hb(rotordyn::analysis::hb::HbOptions {
+            harmonics: a.hb_harmonics,
+            stability: false,
+            ..Default::default()
+        }));
+    }
+    Ok(transient::Start::Rest)
+}
+
+/// One line on what the run started from.
+fn start_text(s: &transient::StartInfo) -> String {
+    match (s.kind.as_str(), &s.file, &s.hb) {
+        ("state_file", Some(f), _) => format!(
+            "start: state of {f} (t = {:e} s, rotor angle {:.6} rad)",
+            s.time_s, s.angle_rad
+        ),
+        ("harmonic_balance", _, Some(h)) => format!(
+            "start: harmonic-balance orbit at t = 0 ({} harmonics, residual {:.2e}, truncation {:.2e})",
+            h.harmonics, h.residual, h.truncation
+        ),
+        ("static_sag", _, _) => "start: static sag under gravity".into(),
+        _ => "start: rest".into(),
+    }
 }
 
 /// The scalar channels asked for by `--channel` and `--element-forces`.

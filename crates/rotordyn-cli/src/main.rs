@@ -27,6 +27,7 @@ mod cmd_unbalance;
 mod commands;
 mod io;
 mod parse;
+mod profile;
 mod run_record;
 
 use std::path::PathBuf;

@@ -271,6 +271,7 @@ pub fn sweep_point(
         gravity: opts.gravity,
         nodes: opts.nodes.clone(),
         signals: vec![],
+        start: Default::default(),
     };
     let mut p = prepare(rotor, None, &t_opts)?;
     let n = p.sys.dim();

@@ -4,16 +4,21 @@
 //! post-processes it ([`summarize`]): steady amplitudes, dominant frequencies and orders,
 //! once-per-revolution samples, spectra and, for run-ups, a waterfall.
 
+mod hb_start;
 mod post;
 mod signals;
 mod start;
+mod state;
 
+pub use hb_start::HbStart;
 pub use post::{
     summarize, AxisSummary, ChannelSignals, ChannelSummary, Dominant, PostOptions, Tracked1x,
     TrackedPeak, TransientPost, TransientSummary,
 };
 pub use signals::{Signal, SignalLine, SignalSpec, SignalSummary};
-pub use start::{gravity_load, gravity_sag};
+pub use start::{gravity_load, gravity_sag, lumped_sag, Start, StartInfo};
+use start::{run_harmonics, start_clock};
+pub use state::{DofState, RunState, STATE_FORMAT, STATE_Q_LIMIT};
 
 use std::time::Instant;
 
@@ -93,6 +98,8 @@ pub struct TransientOptions {
     pub nodes: Vec<usize>,
     /// Scalar channels beside the orbits: single DOFs, nonlinear element forces.
     pub signals: Vec<SignalSpec>,
+    /// The state the run starts from.
+    pub start: Start,
 }
 
 impl Default for TransientOptions {
@@ -107,6 +114,7 @@ impl Default for TransientOptions {
             gravity: false,
             nodes: vec![],
             signals: vec![],
+            start: Start::Rest,
         }
     }
 }
@@ -134,6 +142,11 @@ pub struct TransientRun {
     pub warnings: Vec<String>,
     /// Scalar channels (single DOFs, element forces) at the output times.
     pub signals: Vec<Signal>,
+    /// What the run started from.
+    pub start: StartInfo,
+    /// The state of every coordinate at the end (written as `final_state.json`; a run
+    /// started from it continues this one).
+    pub final_state: RunState,
 }
 
 /// Warnings for nonlinear elements `nl` that put a torque on the torsion DOFs of `sys` when
@@ -174,7 +187,7 @@ pub fn output_times(
             "transient: {samples_per_rev} samples per revolution: need at least 8"
         )));
     }
-    let top = speed.speed(0.0).max(speed.speed(duration));
+    let top = speed.max_speed(duration);
     if !(top.is_finite() && top > 0.0) {
         return Err(Error::Argument(
             "transient: the rotor speed must be > 0 at some time of the run".into(),
@@ -241,6 +254,8 @@ pub struct Prepared<'a> {
     pub(crate) sources: Vec<signals::Source>,
     /// Copies of the nonlinear elements for the force channels.
     pub(crate) probes: Vec<Box<dyn NonlinearElement>>,
+    /// What the run starts from.
+    pub start: StartInfo,
 }
 
 /// Builds the system of `rotor` for a run with `opts`: its model's nonlinear elements, or
@@ -250,6 +265,16 @@ pub fn prepare<'a>(
     nl: Option<Vec<Box<dyn NonlinearElement>>>,
     opts: &TransientOptions,
 ) -> Result<Prepared<'a>> {
+    if let Start::Hb(_) = opts.start {
+        hb_start::check_applies(rotor, &opts.speed)?;
+        if nl.is_some() {
+            return Err(Error::Argument(
+                "transient: a start from the harmonic-balance orbit needs the model's own \
+                 nonlinear elements"
+                    .into(),
+            ));
+        }
+    }
     let bladed = rotor.bladed_at(opts.speed.speed(0.0))?;
     let forces = opts.signals.contains(&SignalSpec::Forces);
     let probes = match (&nl, forces) {
@@ -275,6 +300,19 @@ pub fn prepare<'a>(
         }
     };
     let n = p.sys.dim();
+    if let Start::State { state, origin } = &opts.start {
+        let names: Vec<String> = (0..n).map(|i| p.sys.dof_name(i)).collect();
+        state.check(origin, &names)?;
+        p.q0 = state.q();
+        p.v0 = state.v();
+        p.start = StartInfo {
+            kind: "state_file".into(),
+            file: Some(origin.clone()),
+            time_s: state.time_s,
+            angle_rad: state.angle_rad,
+            hb: None,
+        };
+    }
     let coord = |node: usize, dof: Dof| -> Result<usize> {
         let c = match rotor {
             Rotor::Fe { sys, .. } => sys.dofs.get(node, dof).ok_or_else(|| {
@@ -330,9 +368,10 @@ fn fe_prepare<'a>(
         gravity: opts
             .gravity
             .then_some([0.0, -crate::analysis::static_load::STANDARD_GRAVITY]),
-        harmonics: opts.harmonics.clone(),
+        harmonics: run_harmonics(opts),
     };
     let mut fe = FeTransient::new(sys, &fo, nl)?;
+    fe.set_start_angle(start_clock(opts).1);
     let mut record = vec![];
     let mut channels = vec![];
     for node in recorded_nodes(rotor, opts, true) {
@@ -352,12 +391,39 @@ fn fe_prepare<'a>(
         }
     }
     let n = fe.dim();
-    let v0 = vec![0.0; n];
-    let q0 = if opts.gravity {
-        fe.static_equilibrium(0.0, &v0)?
-    } else {
-        v0.clone()
+    let mut v0 = vec![0.0; n];
+    let mut start = StartInfo::of("rest");
+    let mut q0 = match opts.start {
+        Start::Rest if opts.gravity => {
+            start = StartInfo::of("static_sag");
+            fe.static_equilibrium(0.0, &v0)?
+        }
+        _ => v0.clone(),
     };
+    if let Start::Hb(hbo) = &opts.start {
+        let w = hb_start::check_applies(rotor, &opts.speed)?;
+        let nodes = recorded_nodes(rotor, opts, true);
+        let (st, info) = hb_start::hb_state(
+            sys,
+            rotor.nonlinear_elements(None)?,
+            w,
+            &opts.unbalances,
+            opts.gravity,
+            &opts.harmonics,
+            &nodes,
+            hbo,
+        )?;
+        for (g, q, v) in st {
+            if let Some(i) = sys.dofs.describe(g).and_then(|(nd, d)| fe.index_of(nd, d)) {
+                q0[i] = q;
+                v0[i] = v;
+            }
+        }
+        start = StartInfo {
+            hb: Some(info),
+            ..StartInfo::of("harmonic_balance")
+        };
+    }
     Ok(Prepared {
         sys: Box::new(fe),
         q0,
@@ -368,6 +434,7 @@ fn fe_prepare<'a>(
         warnings,
         sources: vec![],
         probes: vec![],
+        start,
     })
 }
 
@@ -412,6 +479,7 @@ fn bladed_prepare<'a>(
         channels.push(channel);
     }
     let mut q0 = vec![0.0; bsys.n()];
+    let mut start = StartInfo::of("rest");
     match (fe, opts.gravity) {
         (Some(sys), true) => {
             bsys.add_gravity(sys, crate::analysis::static_load::STANDARD_GRAVITY)?;
@@ -419,6 +487,7 @@ fn bladed_prepare<'a>(
             // From the static sag when the rotor is supported linearly, else from rest.
             if let Some(q) = gravity_sag(&bsys, sys, w, al) {
                 q0 = q;
+                start = StartInfo::of("static_sag");
             }
         }
         (None, true) => {
@@ -430,9 +499,10 @@ fn bladed_prepare<'a>(
         }
         _ => {}
     }
-    let forces = bladed_harmonics(rotor, &opts.harmonics)?;
+    let forces = bladed_harmonics(rotor, &run_harmonics(opts))?;
     let mut bt = BladedTransient::new(bsys, opts.speed, nl)?;
     bt.add_harmonic_forces(&forces)?;
+    bt.set_start_angle(start_clock(opts).1);
     let v0 = vec![0.0; bt.dim()];
     Ok(Prepared {
         sys: Box::new(bt),
@@ -444,6 +514,7 @@ fn bladed_prepare<'a>(
         warnings,
         sources: vec![],
         probes: vec![],
+        start,
     })
 }
 
@@ -519,9 +590,10 @@ fn finish(
         warnings,
         sources,
         probes,
+        start: start_info,
     } = p;
     let start = Instant::now();
-    let mut result = integrate_chunked(
+    let (mut result, q1, v1) = integrate_chunks(
         sys.as_mut(),
         &q0,
         &v0,
@@ -531,8 +603,19 @@ fn finish(
         progress,
     )?;
     let profile = opts.speed;
-    result.set_angles(|t| profile.angle(t));
-    let signals = signals::evaluate(&sources, &probes, &result, &profile);
+    let (t0, angle0) = start_clock(opts);
+    result.set_angles(|t| angle0 + profile.angle(t));
+    let signals = signals::evaluate(&sources, &probes, &result, &profile, angle0);
+    let t1 = *times.last().expect("output times are not empty");
+    let names: Vec<String> = (0..sys.dim()).map(|i| sys.dof_name(i)).collect();
+    let final_state = RunState::new(
+        t0 + t1,
+        angle0 + profile.angle(t1),
+        profile.speed(t1),
+        &names,
+        &q1,
+        &v1,
+    );
     Ok(TransientRun {
         speed_rad_s: result.times.iter().map(|&t| profile.speed(t)).collect(),
         result,
@@ -543,6 +626,8 @@ fn finish(
         elapsed_s: start.elapsed().as_secs_f64(),
         warnings,
         signals,
+        start: start_info,
+        final_state,
     })
 }
 
@@ -557,6 +642,19 @@ pub fn integrate_chunked(
     method: &Method,
     progress: &mut dyn FnMut(f64),
 ) -> Result<TransientResult> {
+    Ok(integrate_chunks(sys, q0, v0, times, record, method, progress)?.0)
+}
+
+/// [`integrate_chunked`], also returning the full state (q, v) at the last output time.
+fn integrate_chunks(
+    sys: &mut dyn SecondOrderSystem,
+    q0: &[f64],
+    v0: &[f64],
+    times: &[f64],
+    record: Vec<usize>,
+    method: &Method,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(TransientResult, Vec<f64>, Vec<f64>)> {
     let n = sys.dim();
     if let Some(&bad) = record.iter().find(|&&d| d >= n) {
         return Err(Error::Argument(format!(
@@ -603,5 +701,5 @@ pub fn integrate_chunked(
         stats.h_min_used = 0.0;
     }
     out.stats = stats;
-    Ok(out)
+    Ok((out, q, v))
 }

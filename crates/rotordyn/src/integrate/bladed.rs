@@ -43,6 +43,8 @@ pub use crate::assembly::bladed_build::LUMPED_PAIRS;
 pub struct BladedTransient {
     sys: BladedSystem,
     speed: SpeedProfile,
+    /// Rotor angle at t = 0, rad (a run continued from a state).
+    angle0: f64,
     nonlinear: Vec<Box<dyn NonlinearElement>>,
     pm: PeriodicMatrices,
     f: Vec<f64>,
@@ -148,7 +150,7 @@ impl BladedTransient {
             .or(solve::solve_in_place_scratch::<usize, f64>(n, 1, Par::Seq));
         let fit = match speed {
             SpeedProfile::Constant(w) => Harmonic::fit(&sys, w),
-            SpeedProfile::Linear { .. } => None,
+            SpeedProfile::Linear { .. } | SpeedProfile::Piecewise(_) => None,
         };
         let op = match speed {
             SpeedProfile::Constant(w) if arrow => ArrowProduct::fit(&sys, w, &layout),
@@ -189,6 +191,7 @@ impl BladedTransient {
             harmonics: vec![],
             sys,
             speed,
+            angle0: 0.0,
             nonlinear,
         })
     }
@@ -232,16 +235,23 @@ impl BladedTransient {
         self.speed
     }
 
+    /// Rotor angle η(t) = η(0) + ∫₀ᵗ Ω dt, rad.
+    pub fn angle(&self, t: f64) -> f64 {
+        self.angle0 + self.speed.angle(t)
+    }
+
+    /// Sets the rotor angle η(0) at t = 0 (0 unless a run continues from a state), rad.
+    pub fn set_start_angle(&mut self, angle: f64) {
+        self.angle0 = angle;
+        self.assembled_t = f64::NAN;
+    }
+
     /// Matrices and forcing at time `t` into the work buffers (`self.f` = f(t)). They
     /// depend on t only, so repeated calls at the same t (Newton iterations of one stage)
     /// reuse the last assembly.
     fn assemble(&mut self, t: f64) {
         if t.to_bits() != self.assembled_t.to_bits() {
-            let (eta, w, al) = (
-                self.speed.angle(t),
-                self.speed.speed(t),
-                self.speed.accel(t),
-            );
+            let (eta, w, al) = (self.angle(t), self.speed.speed(t), self.speed.accel(t));
             match &mut self.harmonic {
                 Some(h) => h.eval_into(eta, &mut self.pm, &mut self.f0),
                 None => {
@@ -278,7 +288,7 @@ impl BladedTransient {
     /// Adds the nonlinear forces into `self.f` and, with `jac = Some((cv, cq))`, subtracts
     /// cv ∂f/∂v + cq ∂f/∂q from `self.lu`.
     fn add_nonlinear(&mut self, t: f64, q: &[f64], v: &[f64], jac: Option<(f64, f64)>) {
-        let tw = (t, self.speed.angle(t), self.speed.speed(t));
+        let tw = (t, self.angle(t), self.speed.speed(t));
         let (f, lu) = (&mut self.f, &mut self.lu);
         each_element(&self.nonlinear, &mut self.nl, tw, q, v, |d, b| {
             let m = d.len();
@@ -417,8 +427,9 @@ impl SecondOrderSystem for BladedTransient {
     }
 
     fn residual(&mut self, t: f64, q: &[f64], v: &[f64], a: &[f64], r: &mut [f64]) -> Result<()> {
+        let eta = self.angle(t);
         if let Some(op) = &mut self.op {
-            let tw = (t, self.speed.angle(t), self.speed.speed(t));
+            let tw = (t, eta, self.speed.speed(t));
             op.set_angle(tw.1);
             op.apply(q, v, a, r);
             for &(i, amp, w, ph) in &self.harmonics {

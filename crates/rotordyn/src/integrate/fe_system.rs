@@ -132,6 +132,8 @@ pub struct FeTransient {
     dofs: DofMap,
     /// When true only gravity and the nonlinear forces act (static equilibrium).
     static_only: bool,
+    /// Rotor angle at t = 0, rad (a run continued from a state).
+    angle0: f64,
     /// M e_rz: the run-up torque is −Ω̇ times it (`torque`; empty without torsion).
     spin: Vec<f64>,
 }
@@ -176,6 +178,8 @@ impl FeTransient {
                     )));
                 }
             }
+            // Checked when built (Piecewise::new).
+            SpeedProfile::Piecewise(_) => {}
         }
         let (mut kl, mut ku) = (0, 0);
         for a in [&lin.m0, &lin.c0, &lin.k0, &lin.g, &lin.kacc]
@@ -268,8 +272,8 @@ impl FeTransient {
         let w0 = opts.speed.speed(0.0);
         let mass_varies = match opts.speed {
             SpeedProfile::Constant(_) => false,
-            SpeedProfile::Linear { from, to, .. } => {
-                from != to
+            _ => {
+                opts.speed.varies()
                     && bearings.iter().any(|s| {
                         s.bearing
                             .m
@@ -360,6 +364,7 @@ impl FeTransient {
             index: lin.index,
             dofs,
             static_only: false,
+            angle0: 0.0,
             spin: lin.spin.m_erz,
         })
     }
@@ -374,9 +379,14 @@ impl FeTransient {
         self.speed
     }
 
-    /// Rotor angle η(t), rad.
+    /// Rotor angle η(t) = η(0) + ∫₀ᵗ Ω dt, rad.
     pub fn angle(&self, t: f64) -> f64 {
-        self.speed.angle(t)
+        self.angle0 + self.speed.angle(t)
+    }
+
+    /// Sets the rotor angle η(0) at t = 0 (0 unless a run continues from a state), rad.
+    pub fn set_start_angle(&mut self, angle: f64) {
+        self.angle0 = angle;
     }
 
     /// The DOF numbering of the full model (for a reduced system use [`Self::index_of`]).
@@ -418,11 +428,7 @@ impl FeTransient {
         if self.static_only {
             return;
         }
-        let (w, wd, eta) = (
-            self.speed.speed(t),
-            self.speed.accel(t),
-            self.speed.angle(t),
-        );
+        let (w, wd, eta) = (self.speed.speed(t), self.speed.accel(t), self.angle(t));
         for &([dx, dy], u, ph) in &self.unbalances {
             // Inertial reaction of m e at angle η + φ: m e (Ω² cos + Ω̇ sin, Ω² sin − Ω̇ cos).
             let (s, c) = (eta + ph).sin_cos();
@@ -442,7 +448,7 @@ impl FeTransient {
 
     /// Evaluates the nonlinear elements at (t, q, v) into their buffers; adds forces to `f`.
     fn eval_nonlinear(&mut self, t: f64, q: &[f64], v: &[f64], f: Option<&mut [f64]>) {
-        let (speed, angle) = (self.speed.speed(t), self.speed.angle(t));
+        let (speed, angle) = (self.speed.speed(t), self.angle(t));
         for (e, el) in self.nl.iter().enumerate() {
             let (a, b) = (self.nl_off[e], self.nl_off[e + 1]);
             let (ja, jb) = (self.nl_joff[e], self.nl_joff[e + 1]);

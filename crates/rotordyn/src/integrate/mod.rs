@@ -10,7 +10,7 @@ use crate::error::Result;
 mod control;
 mod speed;
 pub use control::{NewtonControl, StepControl};
-pub use speed::SpeedProfile;
+pub use speed::{Piecewise, Segment, SpeedProfile, MAX_SEGMENTS};
 pub mod bladed;
 pub mod dopri;
 pub mod fe_system;

@@ -30,6 +30,25 @@ fn speed_text(p: &SpeedProfile) -> String {
             rad_s_to_rpm(from),
             rad_s_to_rpm(to)
         ),
+        SpeedProfile::Piecewise(ref p) => {
+            let segs: Vec<String> = p
+                .segments()
+                .iter()
+                .map(|s| {
+                    if s.from == s.to {
+                        format!("hold {:.1} rpm {} s", rad_s_to_rpm(s.from), s.duration)
+                    } else {
+                        format!(
+                            "{:.1} → {:.1} rpm {} s",
+                            rad_s_to_rpm(s.from),
+                            rad_s_to_rpm(s.to),
+                            s.duration
+                        )
+                    }
+                })
+                .collect();
+            format!("profile {}", segs.join(", "))
+        }
     }
 }
 
@@ -401,6 +420,10 @@ pub fn write_transient(
         }
     }
     names.append(&mut tracks);
+    let state = serde_json::to_string_pretty(&run.final_state)
+        .map_err(|e| crate::error::Error::Argument(format!("final_state.json: {e}")))?;
+    super::atomic::write(&dir.join("final_state.json"), (state + "\n").as_bytes())?;
+    names.push("final_state.json".into());
     write_time_histories_csv(&dir.join("time_histories.csv"), run)?;
     names.push("time_histories.csv".into());
     if binary {

@@ -320,10 +320,15 @@ fn channel(
     let period = poincare_period(&poincare.values, tol, 8);
     let waterfall = match run.profile {
         SpeedProfile::Constant(_) => None,
-        SpeedProfile::Linear { from, to, duration } => {
+        _ => {
+            let duration = match run.profile {
+                SpeedProfile::Linear { duration, .. } => duration,
+                _ => r.times[r.len() - 1],
+            };
             // Segment length T balancing the bin width 1/T against the sweep of the 1× line
-            // over a segment, k T with k = Ω̇/2π: T = 1/√k. About 80 overlapping segments.
-            let k = ((to - from) / duration).abs() / (2.0 * std::f64::consts::PI);
+            // over a segment, k T with k = Ω̇/2π (the fastest ramp of a profile): T = 1/√k.
+            // About 80 overlapping segments.
+            let k = run.profile.max_accel() / (2.0 * std::f64::consts::PI);
             let t_seg = if k > 0.0 {
                 1.0 / k.sqrt()
             } else {
@@ -345,7 +350,7 @@ fn channel(
     };
     let order_track = match run.profile {
         SpeedProfile::Constant(_) => None,
-        SpeedProfile::Linear { .. } => {
+        _ => {
             // Whole revolutions per window: 1 up to 600 revolutions, then ~300–600 windows.
             let total = (r.angle_rad[r.len() - 1] - r.angle_rad[0]) / (2.0 * std::f64::consts::PI);
             let revs = (total / 300.0).floor().max(1.0);

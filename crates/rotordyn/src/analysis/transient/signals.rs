@@ -103,12 +103,14 @@ pub(crate) fn sources(
     Ok(out)
 }
 
-/// Evaluates the sources over the recorded result `r` of a run with speed profile `speed`.
+/// Evaluates the sources over the recorded result `r` of a run with speed profile `speed`
+/// and rotor angle `angle0` at its start.
 pub(crate) fn evaluate(
     sources: &[Source],
     probes: &[Box<dyn NonlinearElement>],
     r: &TransientResult,
     speed: &SpeedProfile,
+    angle0: f64,
 ) -> Vec<Signal> {
     let mut out = vec![];
     for s in sources {
@@ -131,7 +133,7 @@ pub(crate) fn evaluate(
                     let t = r.times[k];
                     let ch = e.force_channels(&NlInput {
                         t,
-                        angle: speed.angle(t),
+                        angle: angle0 + speed.angle(t),
                         speed: speed.speed(t),
                         q: &q,
                         v: &v,

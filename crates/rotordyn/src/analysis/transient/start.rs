@@ -1,10 +1,84 @@
-//! Initial state of a bladed finite-element run under gravity: the linear static sag at t = 0.
+//! How a run starts ([`Start`]: rest or the static sag, a saved state, a harmonic-balance
+//! orbit) and the linear static sags at t = 0 of bladed runs under gravity.
 
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 
+use serde::Serialize;
+
+use super::{HbStart, RunState, TransientOptions};
+use crate::analysis::hb::HbOptions;
 use crate::assembly::bladed::BladedSystem;
 use crate::assembly::{Dof, RotorSystem};
+use crate::integrate::HarmonicForce;
+
+/// How a run starts.
+#[derive(Debug, Clone, Default)]
+pub enum Start {
+    /// From rest, or under gravity from the static sag (finite-element rotors).
+    #[default]
+    Rest,
+    /// From a given state (e.g. the `final_state.json` of an earlier run): its coordinates
+    /// must be this system's; the rotor angle and the phase of harmonic forces continue
+    /// from the state's angle and time.
+    State {
+        /// The state.
+        state: RunState,
+        /// Where it came from (a file name), for errors and the report.
+        origin: String,
+    },
+    /// From the harmonic-balance periodic orbit at the run's constant speed, at t = 0 of the
+    /// orbit (finite-element rotors without blade rows).
+    Hb(HbOptions),
+}
+
+/// What a run started from, as reported.
+#[derive(Debug, Clone, Serialize)]
+pub struct StartInfo {
+    /// `rest`, `static_sag`, `state_file` or `harmonic_balance`.
+    pub kind: String,
+    /// The state file (kind `state_file`).
+    pub file: Option<String>,
+    /// Time of the start on the clock of the runs it continues, s (0 unless continued).
+    pub time_s: f64,
+    /// Rotor angle at the start, rad.
+    pub angle_rad: f64,
+    /// The harmonic-balance solution started from (kind `harmonic_balance`).
+    pub hb: Option<HbStart>,
+}
+
+impl StartInfo {
+    pub(crate) fn of(kind: &str) -> StartInfo {
+        StartInfo {
+            kind: kind.into(),
+            file: None,
+            time_s: 0.0,
+            angle_rad: 0.0,
+            hb: None,
+        }
+    }
+}
+
+/// Time and rotor angle a run starts at: a state's, else 0.
+pub(crate) fn start_clock(opts: &TransientOptions) -> (f64, f64) {
+    match &opts.start {
+        Start::State { state, .. } => (state.time_s, state.angle_rad),
+        _ => (0.0, 0.0),
+    }
+}
+
+/// The harmonic forces of a run, their phases advanced to the start time (a continued run's
+/// forces keep their phase on the clock of the runs before it).
+pub(crate) fn run_harmonics(opts: &TransientOptions) -> Vec<HarmonicForce> {
+    let (t0, _) = start_clock(opts);
+    opts.harmonics
+        .iter()
+        .map(|h| HarmonicForce {
+            phase_deg: h.phase_deg + (h.frequency_rad_s * t0).to_degrees(),
+            ..*h
+        })
+        .collect()
+}
 
 /// Gravity load −g M(0) e_y of `bsys` (built on `sys`, gravity `bsys.gravity`) at rotor angle
 /// `angle`: e_y is the rigid translation along y (1 on every rotor y DOF, 0 on the blades'
@@ -52,6 +126,29 @@ pub fn gravity_sag(
         .collect();
     let k = bsys.periodic_matrices(0.0, speed, accel).k;
     let f = gravity_load(bsys, sys, 0.0);
+    solve_free(&k, &f, &free, n)
+}
+
+/// Static sag of the lumped blade–rotor–bearing model under its own gravity at rotor angle
+/// `angle`, speed `speed` and acceleration `accel`: K q = f_g with f_g the model's constant
+/// forces and the weights of rotor and blades (the forcing at rest, so no unbalance or
+/// run-up load), the disk twist held at 0; `None` when the model has no gravity or the rest
+/// is not supported linearly. The squeeze-film forces vanish at rest (they follow the
+/// journal's velocity), so on a centred damper this is the static equilibrium.
+pub fn lumped_sag(bsys: &BladedSystem, angle: f64, speed: f64, accel: f64) -> Option<Vec<f64>> {
+    if bsys.gravity == 0.0 {
+        return None;
+    }
+    let n = bsys.n();
+    let free: Vec<usize> = (0..n).filter(|i| !bsys.torsion.contains(i)).collect();
+    let k = bsys.periodic_matrices(angle, speed, accel).k;
+    let f = bsys.forcing(angle, 0.0, 0.0);
+    solve_free(&k, &f, &free, n)
+}
+
+/// Solves K_ff q_f = f_f on the coordinates `free` (the others 0); `None` when K_ff is
+/// singular.
+fn solve_free(k: &Mat<f64>, f: &[f64], free: &[usize], n: usize) -> Option<Vec<f64>> {
     let kf = Mat::from_fn(free.len(), free.len(), |a, b| k[(free[a], free[b])]);
     let ff = Mat::from_fn(free.len(), 1, |a, _| f[free[a]]);
     let qf = kf.partial_piv_lu().solve(&ff);

@@ -8,10 +8,10 @@ use crate::integrate::SpeedProfile;
 /// e (1 on every torsion coordinate) meets no stiffness (K e = 0), so the run-up torque
 /// −M e Ω̇ would make it drift (φ̈ = −Ω̇) instead of loading a drive.
 pub(super) fn check_torsion_restrained(sys: &BladedSystem, speed: &SpeedProfile) -> Result<()> {
-    let SpeedProfile::Linear { from, to, .. } = *speed else {
+    let Some((from, to)) = speed.first_ramp() else {
         return Ok(());
     };
-    if from == to || sys.torsion.is_empty() {
+    if sys.torsion.is_empty() {
         return Ok(());
     }
     let nr = sys.n_rotor();

@@ -59,25 +59,23 @@ fn short(x: f64) -> String {
 }
 
 fn check(torsion: bool, restrained: bool, speed: &SpeedProfile) -> Result<()> {
-    match *speed {
-        SpeedProfile::Linear { from, to, .. } if from != to && torsion && !restrained => {
-            Err(Error::invalid(
-                "transient",
-                "speed",
-                format!(
-                    "{} → {} rad/s ({:.1} → {:.1} rpm)",
-                    short(from),
-                    short(to),
-                    crate::units::rad_s_to_rpm(from),
-                    crate::units::rad_s_to_rpm(to)
-                ),
-                "a varying speed applies the inertial torque −J Ω̇ to the torsion DOFs, and \
+    match speed.first_ramp() {
+        Some((from, to)) if torsion && !restrained => Err(Error::invalid(
+            "transient",
+            "speed",
+            format!(
+                "{} → {} rad/s ({:.1} → {:.1} rpm)",
+                short(from),
+                short(to),
+                crate::units::rad_s_to_rpm(from),
+                crate::units::rad_s_to_rpm(to)
+            ),
+            "a varying speed applies the inertial torque −J Ω̇ to the torsion DOFs, and \
                  this rotor is free in torsion (its twist would drift, φ̈ = −Ω̇); add a \
                  [[drive]] (the motor coupling) on a shaft node, or switch torsion off \
                  ([dofs] torsion = false); from the command line (e.g. for a ROSS file): \
                  --drive NODE:K:C or --no-torsion",
-            ))
-        }
+        )),
         _ => Ok(()),
     }
 }
