@@ -344,3 +344,89 @@ fn from_hb_is_refused_where_harmonic_balance_does_not_apply() {
         "{e}"
     );
 }
+
+#[test]
+fn a_lumped_model_under_gravity_starts_from_its_static_sag() {
+    // The brsb example without its disk eccentricity: gravity is the only load, so a run
+    // started in static equilibrium stays there but for the small periodic change of the
+    // turning blades' weight on their bending.
+    let d = scratch("lumped");
+    let text = std::fs::read_to_string(repo().join("examples/brsb.toml")).unwrap();
+    let text = text.replace("e = 5e-6 ", "e = 0.0 ");
+    assert!(text.contains("e = 0.0 "));
+    let m = d.join("brsb_e0.toml");
+    std::fs::write(&m, text).unwrap();
+    let m = m.display().to_string();
+    let args = |out: &str| -> Vec<String> {
+        [
+            "transient",
+            &m,
+            "--speed",
+            "600rpm",
+            "--duration",
+            "0.1",
+            "--nodes",
+            "1,2",
+            "--discard-revs",
+            "0",
+            "--json",
+            "--out",
+            out,
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    };
+    let sag_dir = d.join("sag").display().to_string();
+    let a = args(&sag_dir);
+    let v = json(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(v["start"]["kind"], "static_sag");
+    // The same run from rest: a state file of zeros.
+    let st: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("sag/final_state.json")).unwrap())
+            .unwrap();
+    let mut zero = st.clone();
+    zero["time_s"] = 0.0.into();
+    zero["angle_rad"] = 0.0.into();
+    for e in zero["dofs"].as_array_mut().unwrap() {
+        e["q"] = 0.0.into();
+        e["v"] = 0.0.into();
+    }
+    let zf = d.join("zero.json");
+    std::fs::write(&zf, serde_json::to_string(&zero).unwrap()).unwrap();
+    let rest_dir = d.join("rest").display().to_string();
+    let mut b = args(&rest_dir);
+    b.extend(["--initial".to_string(), zf.display().to_string()]);
+    let r = json(&b.iter().map(String::as_str).collect::<Vec<_>>());
+    for (i, node) in [1, 2].iter().enumerate() {
+        let (cs, cr) = (&v["channels"][i]["y"], &r["channels"][i]["y"]);
+        let (ms, mr) = (
+            cs["amplitude_m_0pk"].as_f64().unwrap(),
+            cr["amplitude_m_0pk"].as_f64().unwrap(),
+        );
+        // From rest the stations drop onto the sag and ring about it (0-peak of the order
+        // of the sag); from the sag they move only by what the turning blades' weight
+        // changes: measured 6e-5 (station 1) and 2e-5 (disk) of the ring from rest.
+        assert!(
+            ms < 1e-3 * mr,
+            "station {node}: from the sag {ms:e} m, from rest {mr:e} m"
+        );
+    }
+    // The sag itself: the two equal supports kb = 1e7 N/m carry the whole weight, stations
+    // (3 + 3 kg), disk (12 kg) and four tapered blades (ρ L ∫ b h, b and h linear in the
+    // span), so y1 = −W g / (2 kb) by global equilibrium.
+    let (b0, b1, h0, h1) = (0.012, 0.006, 0.05, 0.04);
+    let area = b0 * h0 + (b0 * (h1 - h0) + h0 * (b1 - b0)) / 2.0 + (b1 - b0) * (h1 - h0) / 3.0;
+    let w = 18.0 + 4.0 * 4430.0 * 0.15 * area;
+    let want = -w * 9.80665 / 2e7;
+    let (head, rows) = csv(&d.join("sag/time_histories.csv"));
+    let col = head.iter().position(|h| h == "node_1_y_m").unwrap();
+    let y1 = rows[0][col];
+    // The blades' gravity bending, spin-softened at 600 rpm, shifts the supports' share of
+    // the weight slightly (measured 5.9e-6 relative); 1e-4 bounds it, while a start from
+    // rest (y1 = 0) or a missing blade weight (5.7 %) fails.
+    assert!(
+        (y1 - want).abs() < 1e-4 * want.abs(),
+        "sag y1 = {y1:e} m, −W g/(2 kb) = {want:e} m"
+    );
+}

@@ -497,6 +497,15 @@ fn bladed_prepare<'a>(
                     .into(),
             ))
         }
+        (None, false) if matches!(opts.start, Start::Rest) => {
+            // The lumped model's own gravity: from its linear static sag, as a bladed
+            // finite-element rotor starts (the dampers carry no load at rest).
+            let (w, al) = (opts.speed.speed(0.0), opts.speed.accel(0.0));
+            if let Some(q) = lumped_sag(&bsys, 0.0, w, al) {
+                q0 = q;
+                start = StartInfo::of("static_sag");
+            }
+        }
         _ => {}
     }
     let forces = bladed_harmonics(rotor, &run_harmonics(opts))?;
