@@ -4,16 +4,23 @@
 //! post-processes it ([`summarize`]): steady amplitudes, dominant frequencies and orders,
 //! once-per-revolution samples, spectra and, for run-ups, a waterfall.
 
+mod hb_start;
 mod post;
+mod prepare;
 mod signals;
 mod start;
+mod state;
 
+pub use hb_start::HbStart;
 pub use post::{
     summarize, AxisSummary, ChannelSignals, ChannelSummary, Dominant, PostOptions, Tracked1x,
     TrackedPeak, TransientPost, TransientSummary,
 };
+use prepare::{bladed_prepare, fe_prepare};
 pub use signals::{Signal, SignalLine, SignalSpec, SignalSummary};
-pub use start::{gravity_load, gravity_sag};
+pub use start::{gravity_load, gravity_sag, lumped_sag, Start, StartInfo};
+use start::{run_harmonics, start_clock};
+pub use state::{DofState, RunState, STATE_FORMAT, STATE_Q_LIMIT};
 
 use std::time::Instant;
 
@@ -24,8 +31,8 @@ use crate::elements::nonlinear::NonlinearElement;
 use crate::error::{Error, Result};
 use crate::integrate::bladed::BladedTransient;
 use crate::integrate::{
-    dopri5, hht, sdirk, DopriOptions, FeOptions, FeTransient, HarmonicForce, HhtOptions,
-    OutputSpec, SdirkOptions, SecondOrderSystem, SpeedProfile, Stats, TransientResult,
+    DopriOptions, FeOptions, FeTransient, HarmonicForce, HhtOptions, Integrator, OutputSpec,
+    SdirkOptions, SecondOrderSystem, SpeedProfile, Stats, TransientResult,
 };
 
 /// Integrator of a transient run.
@@ -40,38 +47,35 @@ pub enum Method {
 }
 
 impl Method {
+    /// The integrator behind this choice.
+    pub fn integrator(&self) -> &dyn Integrator {
+        match self {
+            Method::Dopri(o) => o,
+            Method::Hht(o) => o,
+            Method::Sdirk(o) => o,
+        }
+    }
+
     /// Integrates `sys` from (t0, q0, v0) over the output times of `spec`.
-    pub fn integrate<S: SecondOrderSystem + ?Sized>(
+    pub fn integrate(
         &self,
-        sys: &mut S,
+        sys: &mut dyn SecondOrderSystem,
         t0: f64,
         q0: &[f64],
         v0: &[f64],
         spec: &OutputSpec,
     ) -> Result<TransientResult> {
-        match self {
-            Method::Dopri(o) => dopri5(sys, t0, q0, v0, spec, o),
-            Method::Hht(o) => hht(sys, t0, q0, v0, spec, o),
-            Method::Sdirk(o) => sdirk(sys, t0, q0, v0, spec, o),
-        }
+        self.integrator().integrate(sys, t0, q0, v0, spec)
     }
 
     /// Absolute displacement tolerance of the step control, m.
     pub fn atol(&self) -> f64 {
-        match self {
-            Method::Dopri(o) => o.atol,
-            Method::Hht(o) => o.atol,
-            Method::Sdirk(o) => o.atol,
-        }
+        self.integrator().step_control().atol
     }
 
     /// Short name, `dopri5`, `hht-alpha` or `sdirk`.
     pub fn name(&self) -> &'static str {
-        match self {
-            Method::Dopri(_) => "dopri5",
-            Method::Hht(_) => "hht-alpha",
-            Method::Sdirk(_) => "sdirk",
-        }
+        self.integrator().name()
     }
 }
 
@@ -96,6 +100,8 @@ pub struct TransientOptions {
     pub nodes: Vec<usize>,
     /// Scalar channels beside the orbits: single DOFs, nonlinear element forces.
     pub signals: Vec<SignalSpec>,
+    /// The state the run starts from.
+    pub start: Start,
 }
 
 impl Default for TransientOptions {
@@ -110,6 +116,7 @@ impl Default for TransientOptions {
             gravity: false,
             nodes: vec![],
             signals: vec![],
+            start: Start::Rest,
         }
     }
 }
@@ -137,6 +144,11 @@ pub struct TransientRun {
     pub warnings: Vec<String>,
     /// Scalar channels (single DOFs, element forces) at the output times.
     pub signals: Vec<Signal>,
+    /// What the run started from.
+    pub start: StartInfo,
+    /// The state of every coordinate at the end (written as `final_state.json`; a run
+    /// started from it continues this one).
+    pub final_state: RunState,
 }
 
 /// Warnings for nonlinear elements `nl` that put a torque on the torsion DOFs of `sys` when
@@ -177,7 +189,7 @@ pub fn output_times(
             "transient: {samples_per_rev} samples per revolution: need at least 8"
         )));
     }
-    let top = speed.speed(0.0).max(speed.speed(duration));
+    let top = speed.max_speed(duration);
     if !(top.is_finite() && top > 0.0) {
         return Err(Error::Argument(
             "transient: the rotor speed must be > 0 at some time of the run".into(),
@@ -244,6 +256,8 @@ pub struct Prepared<'a> {
     pub(crate) sources: Vec<signals::Source>,
     /// Copies of the nonlinear elements for the force channels.
     pub(crate) probes: Vec<Box<dyn NonlinearElement>>,
+    /// What the run starts from.
+    pub start: StartInfo,
 }
 
 /// Builds the system of `rotor` for a run with `opts`: its model's nonlinear elements, or
@@ -253,6 +267,16 @@ pub fn prepare<'a>(
     nl: Option<Vec<Box<dyn NonlinearElement>>>,
     opts: &TransientOptions,
 ) -> Result<Prepared<'a>> {
+    if let Start::Hb(_) = opts.start {
+        hb_start::check_applies(rotor, &opts.speed)?;
+        if nl.is_some() {
+            return Err(Error::Argument(
+                "transient: a start from the harmonic-balance orbit needs the model's own \
+                 nonlinear elements"
+                    .into(),
+            ));
+        }
+    }
     let bladed = rotor.bladed_at(opts.speed.speed(0.0))?;
     let forces = opts.signals.contains(&SignalSpec::Forces);
     let probes = match (&nl, forces) {
@@ -278,6 +302,19 @@ pub fn prepare<'a>(
         }
     };
     let n = p.sys.dim();
+    if let Start::State { state, origin } = &opts.start {
+        let names: Vec<String> = (0..n).map(|i| p.sys.dof_name(i)).collect();
+        state.check(origin, &names)?;
+        p.q0 = state.q();
+        p.v0 = state.v();
+        p.start = StartInfo {
+            kind: "state_file".into(),
+            file: Some(origin.clone()),
+            time_s: state.time_s,
+            angle_rad: state.angle_rad,
+            hb: None,
+        };
+    }
     let coord = |node: usize, dof: Dof| -> Result<usize> {
         let c = match rotor {
             Rotor::Fe { sys, .. } => sys.dofs.get(node, dof).ok_or_else(|| {
@@ -301,210 +338,6 @@ pub fn prepare<'a>(
     Ok(p)
 }
 
-/// The recorded nodes: asked for, else the unbalance nodes (finite-element rotors), else the
-/// rotor's default nodes.
-fn recorded_nodes(rotor: &Rotor, opts: &TransientOptions, unbalance_default: bool) -> Vec<usize> {
-    if !opts.nodes.is_empty() {
-        return opts.nodes.clone();
-    }
-    if unbalance_default {
-        let mut nodes: Vec<usize> = opts.unbalances.iter().map(|u| u.node).collect();
-        nodes.dedup();
-        if !nodes.is_empty() {
-            return nodes;
-        }
-    }
-    rotor.default_nodes()
-}
-
-fn fe_prepare<'a>(
-    rotor: &Rotor,
-    sys: &'a RotorSystem,
-    nl: Vec<Box<dyn NonlinearElement>>,
-    opts: &TransientOptions,
-) -> Result<Prepared<'a>> {
-    let labels: Vec<String> = nl.iter().map(|e| e.label().to_string()).collect();
-    let mut warnings = free_twist_warnings(sys, &nl);
-    let (w0, w1) = (opts.speed.speed(0.0), opts.speed.speed(opts.duration));
-    warnings.extend(sys.table_warnings(w0.min(w1), w0.max(w1)));
-    let fo = FeOptions {
-        speed: opts.speed,
-        unbalances: opts.unbalances.clone(),
-        gravity: opts
-            .gravity
-            .then_some([0.0, -crate::analysis::static_load::STANDARD_GRAVITY]),
-        harmonics: opts.harmonics.clone(),
-    };
-    let mut fe = FeTransient::new(sys, &fo, nl)?;
-    let mut record = vec![];
-    let mut channels = vec![];
-    for node in recorded_nodes(rotor, opts, true) {
-        let channel = rotor
-            .channel(node, record.len())
-            .map_err(|e| Error::Argument(format!("transient: {e}")))?;
-        match (fe.index_of(node, Dof::X), fe.index_of(node, Dof::Y)) {
-            (Some(x), Some(y)) => {
-                channels.push(channel);
-                record.extend([x, y]);
-            }
-            _ => {
-                return Err(Error::Argument(format!(
-                    "transient: node {node} has no lateral (x, y) DOFs in the integrated system"
-                )))
-            }
-        }
-    }
-    let n = fe.dim();
-    let v0 = vec![0.0; n];
-    let q0 = if opts.gravity {
-        fe.static_equilibrium(0.0, &v0)?
-    } else {
-        v0.clone()
-    };
-    Ok(Prepared {
-        sys: Box::new(fe),
-        q0,
-        v0,
-        record,
-        channels,
-        nonlinear: labels,
-        warnings,
-        sources: vec![],
-        probes: vec![],
-    })
-}
-
-/// Runs a bladed system `bsys` of `rotor` (the paper's lumped model or blade rows on a
-/// finite-element rotor); recorded nodes are lumped stations 1–3 or shaft nodes.
-fn bladed_prepare<'a>(
-    rotor: &Rotor,
-    bsys: BladedSystem,
-    nl: Vec<Box<dyn NonlinearElement>>,
-    opts: &TransientOptions,
-) -> Result<Prepared<'a>> {
-    let mut bsys = bsys;
-    let fe = rotor.fe();
-    match fe {
-        None if !opts.unbalances.is_empty() => {
-            return Err(Error::Argument(
-                "transient: unbalances of the lumped model come from its disk eccentricity `e`; \
-                 --unbalance applies to finite-element rotors"
-                    .into(),
-            ))
-        }
-        None => {}
-        Some(sys) => add_unbalances(&mut bsys, sys, &opts.unbalances)?,
-    }
-    if let Some(sys) = fe {
-        crate::integrate::fe_system::check_run_up(sys, &opts.speed)?;
-    }
-    let labels: Vec<String> = nl.iter().map(|e| e.label().to_string()).collect();
-    let warnings = fe
-        .map(|sys| free_twist_warnings(sys, &nl))
-        .unwrap_or_default();
-    let mut record = vec![];
-    let mut channels = vec![];
-    for node in recorded_nodes(rotor, opts, false) {
-        let channel = rotor
-            .channel(node, record.len())
-            .map_err(|e| Error::Argument(format!("transient: {e}")))?;
-        record.extend([
-            rotor.coordinate(node, Dof::X)?,
-            rotor.coordinate(node, Dof::Y)?,
-        ]);
-        channels.push(channel);
-    }
-    let mut q0 = vec![0.0; bsys.n()];
-    match (fe, opts.gravity) {
-        (Some(sys), true) => {
-            bsys.add_gravity(sys, crate::analysis::static_load::STANDARD_GRAVITY)?;
-            let (w, al) = (opts.speed.speed(0.0), opts.speed.accel(0.0));
-            // From the static sag when the rotor is supported linearly, else from rest.
-            if let Some(q) = gravity_sag(&bsys, sys, w, al) {
-                q0 = q;
-            }
-        }
-        (None, true) => {
-            return Err(Error::Argument(
-                "transient: the lumped model's gravity is its own `gravity` field in [lumped]; \
-                 --gravity applies to finite-element rotors"
-                    .into(),
-            ))
-        }
-        _ => {}
-    }
-    let forces = bladed_harmonics(rotor, &opts.harmonics)?;
-    let mut bt = BladedTransient::new(bsys, opts.speed, nl)?;
-    bt.add_harmonic_forces(&forces)?;
-    let v0 = vec![0.0; bt.dim()];
-    Ok(Prepared {
-        sys: Box::new(bt),
-        q0,
-        v0,
-        record,
-        channels,
-        nonlinear: labels,
-        warnings,
-        sources: vec![],
-        probes: vec![],
-    })
-}
-
-/// Harmonic forces on the rotor coordinates of a bladed system (shaft nodes, or lumped
-/// stations 1–3: x, y; rz at station 2, the disk).
-fn bladed_harmonics(
-    rotor: &Rotor,
-    forces: &[HarmonicForce],
-) -> Result<Vec<(usize, f64, f64, f64)>> {
-    forces
-        .iter()
-        .map(|h| {
-            let i = rotor.coordinate(h.node, h.dof).map_err(|e| {
-                Error::Argument(format!(
-                    "transient: harmonic force on node {} {}: {e}",
-                    h.node,
-                    h.dof.name()
-                ))
-            })?;
-            Ok((i, h.amplitude, h.frequency_rad_s, h.phase_deg.to_radians()))
-        })
-        .collect()
-}
-
-/// Unbalances on a bladed finite-element rotor as eccentric masses on their nodes (x, y and
-/// torsion rz: the rotating mass couples to the twist as the paper's disk eccentricity does).
-fn add_unbalances(bsys: &mut BladedSystem, sys: &RotorSystem, unb: &[Unbalance]) -> Result<()> {
-    for u in unb {
-        let get = |d: Dof| {
-            sys.dofs.get(u.node, d).ok_or_else(|| {
-                Error::Argument(format!(
-                    "transient: unbalance at node {}: the node has no {} DOF (a bladed rotor's \
-                     unbalance needs its x, y and torsion rz; shaft nodes 0..{})",
-                    u.node,
-                    d.name(),
-                    sys.dofs.n_shaft_nodes().saturating_sub(1)
-                ))
-            })
-        };
-        if !(u.magnitude_kg_m.is_finite() && u.phase_deg.is_finite()) {
-            return Err(Error::Argument(format!(
-                "transient: unbalance at node {}: magnitude {} kg·m and phase {}° must be finite",
-                u.node, u.magnitude_kg_m, u.phase_deg
-            )));
-        }
-        bsys.eccentricities.push(Eccentricity {
-            x: get(Dof::X)?,
-            y: get(Dof::Y)?,
-            phi: get(Dof::Rz)?,
-            me: u.magnitude_kg_m,
-            // m·e² is unknown from m·e alone and negligible beside the disk's inertia.
-            me2: 0.0,
-            phase: u.phase_deg.to_radians(),
-        });
-    }
-    Ok(())
-}
-
 /// Integrates a prepared system over the output times of `opts`.
 fn finish(
     p: Prepared<'_>,
@@ -522,9 +355,10 @@ fn finish(
         warnings,
         sources,
         probes,
+        start: start_info,
     } = p;
     let start = Instant::now();
-    let mut result = integrate_chunked(
+    let (mut result, q1, v1) = integrate_chunks(
         sys.as_mut(),
         &q0,
         &v0,
@@ -534,8 +368,19 @@ fn finish(
         progress,
     )?;
     let profile = opts.speed;
-    result.set_angles(|t| profile.angle(t));
-    let signals = signals::evaluate(&sources, &probes, &result, &profile);
+    let (t0, angle0) = start_clock(opts);
+    result.set_angles(|t| angle0 + profile.angle(t));
+    let signals = signals::evaluate(&sources, &probes, &result, &profile, angle0);
+    let t1 = *times.last().expect("output times are not empty");
+    let names: Vec<String> = (0..sys.dim()).map(|i| sys.dof_name(i)).collect();
+    let final_state = RunState::new(
+        t0 + t1,
+        angle0 + profile.angle(t1),
+        profile.speed(t1),
+        &names,
+        &q1,
+        &v1,
+    );
     Ok(TransientRun {
         speed_rad_s: result.times.iter().map(|&t| profile.speed(t)).collect(),
         result,
@@ -546,13 +391,15 @@ fn finish(
         elapsed_s: start.elapsed().as_secs_f64(),
         warnings,
         signals,
+        start: start_info,
+        final_state,
     })
 }
 
 /// Integrates in up to 50 chunks of output times (restarting the integrator from the last
 /// full state), calling `progress` after each, and keeps the `record` columns.
-pub fn integrate_chunked<S: SecondOrderSystem + ?Sized>(
-    sys: &mut S,
+pub fn integrate_chunked(
+    sys: &mut dyn SecondOrderSystem,
     q0: &[f64],
     v0: &[f64],
     times: &[f64],
@@ -560,6 +407,19 @@ pub fn integrate_chunked<S: SecondOrderSystem + ?Sized>(
     method: &Method,
     progress: &mut dyn FnMut(f64),
 ) -> Result<TransientResult> {
+    Ok(integrate_chunks(sys, q0, v0, times, record, method, progress)?.0)
+}
+
+/// [`integrate_chunked`], also returning the full state (q, v) at the last output time.
+fn integrate_chunks(
+    sys: &mut dyn SecondOrderSystem,
+    q0: &[f64],
+    v0: &[f64],
+    times: &[f64],
+    record: Vec<usize>,
+    method: &Method,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(TransientResult, Vec<f64>, Vec<f64>)> {
     let n = sys.dim();
     if let Some(&bad) = record.iter().find(|&&d| d >= n) {
         return Err(Error::Argument(format!(
@@ -583,7 +443,7 @@ pub fn integrate_chunked<S: SecondOrderSystem + ?Sized>(
             times: chunk.to_vec(),
             dofs: None,
         };
-        let r = method.integrate(sys, t, &q, &v, &spec)?;
+        let r = method.integrate(&mut *sys, t, &q, &v, &spec)?;
         for k in 0..r.len() {
             out.push_full(r.times[k], r.q_row(k), r.v_row(k));
         }
@@ -606,5 +466,5 @@ pub fn integrate_chunked<S: SecondOrderSystem + ?Sized>(
         stats.h_min_used = 0.0;
     }
     out.stats = stats;
-    Ok(out)
+    Ok((out, q, v))
 }
