@@ -274,7 +274,23 @@ pub fn stiff_modes(rotor: &rotordyn::assembly::Rotor) -> bool {
     rotor.is_bladed() || !rotor.model().flexible_disks.is_empty()
 }
 
-fn method(a: &TransientArgs, duration: f64, stiff: bool, atol: f64) -> Result<Method> {
+/// Velocity tolerance per unit displacement tolerance, 1/s, of the implicit ESDIRK: the
+/// output's Nyquist frequency π/Δt (Δt = one revolution at the top speed / --samples-per-rev),
+/// at least 1000 rad/s. A displacement error atol at any frequency the output resolves has
+/// a velocity error of at most this × atol; a tighter velocity tolerance makes the error
+/// estimate follow the undamped stiff modes far above it (the compressor at atol 1e-12:
+/// 343 223 steps with 1000 rad/s, 20 436 with its 23 456 rad/s Nyquist, same 1× to 5 digits).
+fn velocity_scale(top_speed: f64, samples_per_rev: usize) -> f64 {
+    (0.5 * top_speed * samples_per_rev as f64).max(1e3)
+}
+
+fn method(
+    a: &TransientArgs,
+    duration: f64,
+    stiff: bool,
+    atol: f64,
+    top_speed: f64,
+) -> Result<Method> {
     for (name, v) in [("--rtol", a.rtol), ("--atol", atol)] {
         if !(v.is_finite() && v > 0.0) {
             bail!("{name} {v}: must be a finite number > 0");
@@ -315,7 +331,10 @@ fn method(a: &TransientArgs, duration: f64, stiff: bool, atol: f64) -> Result<Me
             }))
         }
         "sdirk" | "esdirk" => Ok(Method::Sdirk(SdirkOptions {
-            step,
+            step: StepControl {
+                atol_v: velocity_scale(top_speed, a.samples_per_rev) * atol,
+                ..step
+            },
             ..Default::default()
         })),
         other => bail!("--method '{other}': expected auto, dopri, hht or sdirk"),
@@ -386,7 +405,13 @@ pub fn run(a: &TransientArgs) -> Result<()> {
     }
     let rotor = load_rotor(a)?;
     let (atol, atol_from) = absolute_tolerance(a, &rotor)?;
-    let method = method(a, duration, stiff_modes(&rotor), atol)?;
+    let method = method(
+        a,
+        duration,
+        stiff_modes(&rotor),
+        atol,
+        speed.max_speed(duration),
+    )?;
     let unbalances = a
         .unbalances
         .iter()
