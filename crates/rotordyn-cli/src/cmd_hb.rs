@@ -110,15 +110,7 @@ use crate::parse::parse_order_force as force;
 pub fn run(a: &HbArgs) -> Result<()> {
     let (from, to, count) = speeds(&a.speeds)?;
     let rotor = crate::io::load(&a.model)?;
-    if rotor.is_bladed() {
-        bail!(
-            "{}: harmonic balance takes finite-element rotors without blade rows for now (this is a {}, \
-             time-periodic in the fixed frame; use `rotordyn sweep` or `transient`)",
-            a.model.display(),
-            rotor.form_name()
-        );
-    }
-    let sys = rotor.fe_for("hb")?;
+    let sys = rotor.time_invariant_fe_for("harmonic balance")?;
     let nl = rotor.nonlinear_elements(None)?;
     if nl.is_empty() {
         bail!(

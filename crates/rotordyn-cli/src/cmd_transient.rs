@@ -13,6 +13,7 @@ use rotordyn::output::transient_out;
 use rotordyn::units;
 
 use crate::io::{out_dir, print_json};
+use crate::parse::parse_seconds;
 use crate::OutputArgs;
 
 /// Arguments of `rotordyn transient`.
@@ -120,24 +121,6 @@ pub struct TransientArgs {
     no_torsion: bool,
     #[command(flatten)]
     output: OutputArgs,
-}
-
-/// Parses a duration in seconds: `2`, `2s`, `500ms`, `10us`.
-pub(crate) fn parse_seconds(text: &str, arg: &str) -> Result<f64> {
-    let t = text.trim().to_ascii_lowercase();
-    let (num, scale) = if let Some(n) = t.strip_suffix("ms") {
-        (n, 1e-3)
-    } else if let Some(n) = t.strip_suffix("us") {
-        (n, 1e-6)
-    } else if let Some(n) = t.strip_suffix('s') {
-        (n, 1.0)
-    } else {
-        (t.as_str(), 1.0)
-    };
-    match num.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v * scale),
-        _ => bail!("{arg} '{text}': expected a positive time in seconds, e.g. 2s, 500ms or 1e-5"),
-    }
 }
 
 /// Most output samples of a run without `--force` (8 bytes × channels × samples in memory).
@@ -271,7 +254,7 @@ fn absolute_tolerance(a: &TransientArgs, rotor: &Rotor) -> Result<(f64, String)>
 /// The rotor has stiff modes an explicit integrator would have to resolve (blades, the
 /// ring modes of flexible disks): `--method auto` then takes HHT-α.
 pub fn stiff_modes(rotor: &rotordyn::assembly::Rotor) -> bool {
-    rotor.is_bladed() || !rotor.model().flexible_disks.is_empty()
+    rotor.has_stiff_modes()
 }
 
 /// Velocity tolerance per unit displacement tolerance, 1/s, of the implicit ESDIRK: the

@@ -298,3 +298,21 @@ mod tests {
         }
     }
 }
+
+/// Parses a duration in seconds: `2`, `2s`, `500ms`, `10us`.
+pub fn parse_seconds(text: &str, arg: &str) -> Result<f64> {
+    let t = text.trim().to_ascii_lowercase();
+    let (num, scale) = if let Some(n) = t.strip_suffix("ms") {
+        (n, 1e-3)
+    } else if let Some(n) = t.strip_suffix("us") {
+        (n, 1e-6)
+    } else if let Some(n) = t.strip_suffix('s') {
+        (n, 1.0)
+    } else {
+        (t.as_str(), 1.0)
+    };
+    match num.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v * scale),
+        _ => bail!("{arg} '{text}': expected a positive time in seconds, e.g. 2s, 500ms or 1e-5"),
+    }
+}

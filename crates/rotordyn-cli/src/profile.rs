@@ -5,7 +5,7 @@ use anyhow::{bail, Context, Result};
 use rotordyn::integrate::{Piecewise, Segment, MAX_SEGMENTS};
 use rotordyn::units;
 
-use crate::cmd_transient::parse_seconds;
+use crate::parse::parse_seconds;
 
 /// Parses `--profile SEG,SEG,…` with SEG one of `FROM:TO@TIME` (a ramp; a unit on one end
 /// alone applies to the other, bare speeds are rpm), `TO@TIME` (a ramp from where the

@@ -338,3 +338,14 @@ fn switch_pd_follows_the_period_two_bubble() {
     bad.push("--no-stability");
     fails(&bad, "--switch-pd needs the Floquet multipliers");
 }
+
+#[test]
+fn bladed_rotors_are_refused_naming_their_form() {
+    // The lumped BRSB model is time-periodic in the fixed frame: one harmonic-balance
+    // solution per speed does not exist in this form, and the refusal says what to use.
+    let brsb = repo().join("examples/brsb.toml").display().to_string();
+    fails(
+        &["hb", &brsb, "--speeds", "1000:2000rpm"],
+        "lumped blade-rotor-bearing model, time-periodic in the fixed frame",
+    );
+}

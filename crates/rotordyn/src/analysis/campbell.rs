@@ -19,11 +19,11 @@ mod types;
 
 use rayon::prelude::*;
 
-pub use critical::{engine_order_match, REFINE_TOL};
+pub use critical::engine_order_match;
 pub use tracking::mac;
 pub use types::{
     BladeCrossing, BladeTrack, CampbellOptions, CampbellResult, CriticalSpeed, NotCritical,
-    Progress, Track, API684_MIN_AF,
+    Progress, Track, API684_MIN_AF, REFINE_TOL,
 };
 
 use self::sweep::{BladedSweep, FeSweep, Source, Sweep, Tuning};

@@ -15,7 +15,8 @@ pub mod signal;
 pub mod solver;
 pub mod stability;
 pub mod static_load;
-pub mod static_newton;
+/// The nonlinear static solver (it lives with the integrators, whose gravity start uses it).
+pub use crate::integrate::static_newton;
 pub mod sweep;
 pub mod transient;
 pub mod ucs;

@@ -174,6 +174,27 @@ impl Rotor {
         })
     }
 
+    /// The finite-element system for an analysis of a time-invariant rotor (harmonic
+    /// balance): a rotor with blades is time-periodic in the fixed frame and is refused,
+    /// naming its form.
+    pub fn time_invariant_fe_for(&self, analysis: &str) -> Result<&RotorSystem> {
+        if self.is_bladed() {
+            return Err(Error::Argument(format!(
+                "{analysis} takes finite-element rotors without blade rows for now ('{}' is a \
+                 {}, time-periodic in the fixed frame; use `rotordyn sweep` or `transient`)",
+                self.model().name,
+                self.form_name()
+            )));
+        }
+        self.fe_for(analysis)
+    }
+
+    /// The rotor has modes far stiffer than its motion (blades, the ring modes of flexible
+    /// disks), which an explicit integrator would have to resolve.
+    pub fn has_stiff_modes(&self) -> bool {
+        self.is_bladed() || !self.model().flexible_disks.is_empty()
+    }
+
     /// What an analysis of the finite-element system alone leaves out of this rotor (empty
     /// for a rotor without blades).
     pub fn fe_only_warnings(&self, analysis: &str) -> Vec<String> {

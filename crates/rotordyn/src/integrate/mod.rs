@@ -18,6 +18,7 @@ pub mod hht;
 pub mod reduction;
 pub mod result;
 pub mod sdirk;
+pub mod static_newton;
 pub use dopri::{dopri5, DopriOptions};
 pub use fe_system::{FeOptions, FeTransient, HarmonicForce};
 pub use hht::{hht, HhtOptions};

@@ -24,9 +24,6 @@ use crate::error::Result;
 /// resonating with an engine order is no critical speed of that mode.
 const MIN_SHARE: f64 = 0.1;
 
-/// Relative residual |f − kΩ| / (kΩ) at which a crossing of a bladed rotor counts as converged.
-pub const REFINE_TOL: f64 = 1e-9;
-
 /// Share of the mode's energy in the coordinates of `frame`.
 fn share(m: &Mode, frame: Frame) -> f64 {
     match frame {

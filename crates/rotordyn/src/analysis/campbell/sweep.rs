@@ -75,7 +75,7 @@ pub(crate) const BLADED: Tuning = Tuning {
     default_subdivisions: 5,
     refine: RefineRule {
         iterations: 40,
-        residual: super::critical::REFINE_TOL,
+        residual: super::types::REFINE_TOL,
         per_order: true,
         width: 1e-12,
         keep_best: true,

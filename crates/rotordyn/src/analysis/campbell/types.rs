@@ -274,3 +274,6 @@ mod tests {
         }
     }
 }
+
+/// Relative residual |f − kΩ| / (kΩ) at which a crossing of a bladed rotor counts as converged.
+pub const REFINE_TOL: f64 = 1e-9;

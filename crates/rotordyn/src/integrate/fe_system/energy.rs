@@ -2,10 +2,10 @@
 
 use super::dia::mul_add;
 use super::FeTransient;
-use crate::analysis::static_newton::{length_scale, solve_static, NewtonSetup, StaticSystem};
 use crate::assembly::Dof;
 use crate::elements::bearing::stamp;
 use crate::error::{Error, Result};
+use crate::integrate::static_newton::{length_scale, solve_static, NewtonSetup, StaticSystem};
 use crate::integrate::SecondOrderSystem;
 
 /// Energy content and power flows at one state (for energy-balance checks).
@@ -66,7 +66,7 @@ impl FeTransient {
 
     /// Static equilibrium under gravity and the nonlinear forces at time `t` (speed Ω(t),
     /// no unbalance or harmonic forces), by the damped Newton method with load ramp of
-    /// [`crate::analysis::static_newton`] from `q_guess`.
+    /// [`crate::integrate::static_newton`] from `q_guess`.
     pub fn static_equilibrium(&mut self, t: f64, q_guess: &[f64]) -> Result<Vec<f64>> {
         let n = self.n;
         if q_guess.len() != n {
