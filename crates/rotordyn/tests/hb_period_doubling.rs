@@ -9,7 +9,7 @@ use rotordyn::analysis::hb::{
 use rotordyn::analysis::sweep::{self, Direction, ResponseClass, SweepOptions};
 use rotordyn::analysis::transient::{self, Method, TransientOptions};
 use rotordyn::assembly::{Dof, Rotor};
-use rotordyn::integrate::{DopriOptions, SpeedProfile};
+use rotordyn::integrate::{DopriOptions, SpeedProfile, StepControl};
 use rotordyn::model::loads::HarmonicForce;
 use rotordyn::model::Model;
 
@@ -134,10 +134,12 @@ fn period_doubling_found_by_harmonic_balance_and_by_the_sweep() {
         lyapunov: false,
         chunk: 0,
         method: Method::Dopri(DopriOptions {
-            rtol: 1e-9,
-            atol: 1e-15,
-            atol_v: 1e-15,
-            ..Default::default()
+            step: StepControl {
+                rtol: 1e-9,
+                atol: 1e-15,
+                atol_v: 1e-15,
+                ..Default::default()
+            },
         }),
         ..Default::default()
     };
@@ -268,10 +270,12 @@ fn branch_switching_at_the_period_doubling_follows_the_period_two_orbits() {
             speed: SpeedProfile::Constant(w),
             duration: revs * std::f64::consts::TAU / w,
             method: Method::Dopri(DopriOptions {
-                rtol: 1e-10,
-                atol: 1e-16,
-                atol_v: 1e-16,
-                ..Default::default()
+                step: StepControl {
+                    rtol: 1e-10,
+                    atol: 1e-16,
+                    atol_v: 1e-16,
+                    ..Default::default()
+                },
             }),
             samples_per_rev: spr,
             harmonics: vec![HarmonicForce {
