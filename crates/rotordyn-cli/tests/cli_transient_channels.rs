@@ -112,6 +112,23 @@ fn transient_element_forces_give_the_sfd_transmitted_force_and_dof_channels() {
         assert_eq!(s[cry], t[tcry]);
     }
     assert!(dir.join("signal_spectra.csv").exists());
+    // Every channel also gets a time-history and a spectrum plot, named as its CSV column,
+    // with the unit on the axis.
+    for stem in ["SFD_node_6_transmitted_Fx_N", "node_6_ry_rad"] {
+        for kind in ["signal", "signal_spectrum"] {
+            let p = dir.join(format!("{kind}_{stem}.svg"));
+            let svg =
+                std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            assert!(
+                svg.starts_with("<svg") || svg.contains("<svg"),
+                "{}",
+                p.display()
+            );
+        }
+    }
+    let svg = std::fs::read_to_string(dir.join("signal_spectrum_SFD_node_6_transmitted_Fx_N.svg"))
+        .unwrap();
+    assert!(svg.contains("[N, 0-peak]"), "force spectrum axis in N");
     // The text table labels the zero-to-peak column.
     let args_text: Vec<&str> = args.iter().copied().filter(|a| *a != "--json").collect();
     let o = run(&args_text);

@@ -434,6 +434,17 @@ pub fn write_transient(
     names.push("spectra.csv".into());
     write_poincare_csv(&dir.join("poincare.csv"), post)?;
     names.push("poincare.csv".into());
+    let steady_from = post.summary.steady_from_s;
+    for (k, (sig, spec)) in run.signals.iter().zip(&post.signal_spectra).enumerate() {
+        let stem = super::signals_out::file_stem(&sig.label, &sig.unit);
+        let text = super::signals_out::signal_svg(run, k, steady_from);
+        super::atomic::write(&dir.join(format!("signal_{stem}.svg")), text.as_bytes())?;
+        names.push(format!("signal_{stem}.svg"));
+        let text = super::signals_out::signal_spectrum_svg(&sig.label, &sig.unit, spec, speed);
+        let name = format!("signal_spectrum_{stem}.svg");
+        super::atomic::write(&dir.join(&name), text.as_bytes())?;
+        names.push(name);
+    }
     if !run.signals.is_empty() {
         super::signals_out::write_signals_csv(&dir.join("signals.csv"), run)?;
         names.push("signals.csv".into());
