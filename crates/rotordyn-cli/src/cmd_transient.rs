@@ -328,8 +328,8 @@ fn method(
 fn simulate(rotor: &Rotor, opts: &TransientOptions) -> Result<TransientRun> {
     // Progress in thousandths of the run.
     let bar = crate::io::bar(1000, "{bar:40} {percent}% of the run {eta}");
-    let mut tick = |f: f64| bar.set_position((1000.0 * f).round() as u64);
-    let run = transient::run(rotor, opts, &mut tick)?;
+    let tick = |f: f64| bar.set_position((1000.0 * f).round() as u64);
+    let run = transient::run(rotor, opts, &tick)?;
     bar.finish_and_clear();
     Ok(run)
 }

@@ -8,7 +8,7 @@ use rotordyn::model::loads::Unbalance;
 use rotordyn::output::{api684_out, forced};
 use rotordyn::units;
 
-use crate::io::{out_dir, progress, write};
+use crate::io::{out_dir, progress, speeds_done, write};
 use crate::parse::{node, number, parse_node_dof, parse_unbalance};
 use crate::OutputArgs;
 
@@ -226,8 +226,9 @@ fn run_unbalance(
         probes,
         shape_speed,
     };
-    let bar = progress(opts.speeds.len() as u64);
-    let r = unbalance::unbalance_response_with_progress(&sys, &opts, &|| bar.inc(1))?;
+    let n = opts.speeds.len() as u64;
+    let bar = progress(n);
+    let r = unbalance::unbalance_response_with_progress(&sys, &opts, &speeds_done(&bar, n))?;
     bar.finish_and_clear();
     // API 684: scale the response from the applied to the analysis unbalance (linear response;
     // the applied total is the sum of the magnitudes given).

@@ -9,7 +9,7 @@ use rotordyn::output::campbell_out::{campbell_table, write_campbell_files};
 use rotordyn::output::{csv_out, modal_out, plots, table};
 use rotordyn::units;
 
-use crate::io::{load, out_dir, print_json, progress, write};
+use crate::io::{load, out_dir, print_json, progress, speeds_done, write};
 use crate::OutputArgs;
 
 /// Writes a built-in example model.
@@ -97,8 +97,9 @@ pub fn campbell(
         orders,
         ..Default::default()
     };
-    let bar = progress(opts.speeds_rad_s.len() as u64);
-    let c = analysis::campbell(&rotor, &opts, &|| bar.inc(1))?;
+    let n = opts.speeds_rad_s.len() as u64;
+    let bar = progress(n);
+    let c = analysis::campbell(&rotor, &opts, &speeds_done(&bar, n))?;
     bar.finish_and_clear();
     if out.json {
         print_json(&c)?;

@@ -86,6 +86,11 @@ pub fn bar(len: u64, template: &str) -> indicatif::ProgressBar {
     }
 }
 
+/// The library's progress (fraction done) of `len` speeds shown on `bar` as a speed count.
+pub fn speeds_done(bar: &indicatif::ProgressBar, len: u64) -> impl Fn(f64) + Sync + '_ {
+    move |f| bar.set_position((f * len as f64).round() as u64)
+}
+
 /// A progress bar over `len` speeds on a terminal, hidden otherwise or for short runs.
 pub fn progress(len: u64) -> indicatif::ProgressBar {
     if len >= 20 {

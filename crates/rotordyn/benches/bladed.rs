@@ -48,13 +48,13 @@ fn bench(c: &mut Criterion) {
         ..Default::default()
     };
     g.bench_function("brsb campbell 50 speeds", |b| {
-        b.iter(|| campbell(&sys, &opts.over(&speeds), &|| {}).unwrap())
+        b.iter(|| campbell(&sys, &opts.over(&speeds), &|_| {}).unwrap())
     });
     let model = friswell_24();
     let rotor = Rotor::assemble(&model).unwrap();
     let speeds = rotordyn::units::linspace(0.0, rotordyn::units::rpm_to_rad_s(10000.0), 50);
     g.bench_function("friswell + 24 blades campbell 50 speeds", |b| {
-        b.iter(|| campbell(&rotor, &opts.over(&speeds), &|| {}).unwrap())
+        b.iter(|| campbell(&rotor, &opts.over(&speeds), &|_| {}).unwrap())
     });
     // Floquet (forced; Coleman applies to both) at one speed, 10 modes.
     let floquet = |reduce: bool| ModalOptions {

@@ -40,7 +40,7 @@ fn bench(c: &mut Criterion) {
             ..Default::default()
         };
         g.bench_function("campbell 50 speeds", |b| {
-            b.iter(|| campbell(&sys, &opts.over(&speeds), &|| {}).unwrap())
+            b.iter(|| campbell(&sys, &opts.over(&speeds), &|_| {}).unwrap())
         });
         g.finish();
     }

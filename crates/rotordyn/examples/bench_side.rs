@@ -51,14 +51,14 @@ fn main() {
             ..Default::default()
         };
         let t_campbell = best(repeat, || {
-            campbell(&sys, &opts.over(&speeds), &|| {}).expect("campbell");
+            campbell(&sys, &opts.over(&speeds), &|_| {}).expect("campbell");
         });
         let plain = CampbellOptions {
             refine: false,
             ..opts.clone()
         };
         let t_campbell_grid = best(repeat, || {
-            campbell(&sys, &plain.over(&speeds), &|| {}).expect("campbell");
+            campbell(&sys, &plain.over(&speeds), &|_| {}).expect("campbell");
         });
         out.push(serde_json::json!({
             "model": name, "dofs": sys.n(),

@@ -36,7 +36,7 @@ fn main() {
     for (name, m) in [("rigid disk", &rigid), ("flexible disk", &flex)] {
         let sys = RotorSystem::assemble(m).unwrap();
         let t = std::time::Instant::now();
-        let r = campbell(&sys, &opts.over(&speeds), &|| {}).unwrap();
+        let r = campbell(&sys, &opts.over(&speeds), &|_| {}).unwrap();
         let dt = t.elapsed().as_secs_f64();
         println!(
             "{name}: {} DOFs, {} speeds, {:.2} ms per speed, first critical {:?} rad/s",

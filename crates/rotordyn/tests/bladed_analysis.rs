@@ -472,8 +472,8 @@ fn bad_input_is_an_error() {
     assert!(modal(&sys, &o.at(100.0)).is_err());
     use rotordyn::analysis::campbell::{campbell, CampbellOptions};
     let none = CampbellOptions::default();
-    assert!(campbell(&sys, &none.over(&[]), &|| {}).is_err());
-    assert!(campbell(&sys, &none.over(&[2.0, 1.0]), &|| {}).is_err());
+    assert!(campbell(&sys, &none.over(&[]), &|_| {}).is_err());
+    assert!(campbell(&sys, &none.over(&[2.0, 1.0]), &|_| {}).is_err());
 }
 
 #[test]
@@ -488,7 +488,7 @@ fn campbell_tracks_the_split_of_the_one_nodal_diameter_pair() {
             n_modes: 10,
             ..Default::default()
         },
-        &|| {},
+        &|_| {},
     )
     .unwrap();
     // Tracks stay continuous: no jump beyond the Ω-driven drift between neighbouring speeds.

@@ -207,7 +207,7 @@ fn a_zero_frequency_harmonic_force_is_the_same_static_load_on_every_path() {
             }],
             ..Default::default()
         };
-        let r = run_with(&lumped_rotor, vec![], &opts, &mut |_| {}).unwrap();
+        let r = run_with(&lumped_rotor, vec![], &opts, &|_| {}).unwrap();
         r.result.q_column(3)
     };
     let (y0, y1, y2) = (run(0.0), run(100.0), run(200.0));
@@ -232,6 +232,6 @@ fn a_zero_frequency_harmonic_force_is_the_same_static_load_on_every_path() {
         }],
         ..Default::default()
     };
-    let e = run_with(&lumped_rotor, vec![], &bad, &mut |_| {}).unwrap_err();
+    let e = run_with(&lumped_rotor, vec![], &bad, &|_| {}).unwrap_err();
     assert!(e.to_string().contains("node 3 rz"), "{e}");
 }

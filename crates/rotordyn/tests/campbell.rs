@@ -19,7 +19,7 @@ fn brsb() -> BladedSystem {
 }
 
 fn run(sys: &BladedSystem, speeds: &[f64], opts: &CampbellOptions) -> CampbellResult {
-    campbell(sys, &opts.over(speeds), &|| {}).unwrap()
+    campbell(sys, &opts.over(speeds), &|_| {}).unwrap()
 }
 
 /// The blade view of a track of a bladed rotor.
@@ -227,7 +227,7 @@ fn light_blades_leave_the_plain_rotor_critical_speeds() {
     let speeds = linspace(0.0, rpm_to_rad_s(8000.0), 41);
     let build = |s: f64| BladedSystem::from_model(&model, &rotor, s);
     let bladed = Rotor::assemble(&model).unwrap();
-    let b = campbell(&bladed, &opts(6, &[1.0]).over(&speeds), &|| {}).unwrap();
+    let b = campbell(&bladed, &opts(6, &[1.0]).over(&speeds), &|_| {}).unwrap();
     let mut plain_model = model.clone();
     plain_model.blades.clear();
     let plain = RotorSystem::assemble(&plain_model).unwrap();
@@ -238,7 +238,7 @@ fn light_blades_leave_the_plain_rotor_critical_speeds() {
             n_modes: 6,
             ..Default::default()
         },
-        &|| {},
+        &|_| {},
     )
     .unwrap();
     // First-order perturbation: the blades add mass δm and polar inertia δJ = Σ S2 at the
@@ -279,13 +279,13 @@ fn bad_orders_and_thresholds_are_errors() {
     let sys = brsb();
     let s = [0.0, 100.0];
     for o in [0.0, -1.0, f64::NAN] {
-        assert!(campbell(&sys, &opts(4, &[o]).over(&s), &|| {}).is_err());
+        assert!(campbell(&sys, &opts(4, &[o]).over(&s), &|_| {}).is_err());
     }
     let bad = CampbellOptions {
         mac_threshold: 1.5,
         ..opts(4, &[1.0])
     };
-    assert!(campbell(&sys, &bad.over(&s), &|| {}).is_err());
+    assert!(campbell(&sys, &bad.over(&s), &|_| {}).is_err());
 }
 
 fn friswell() -> RotorSystem {
@@ -307,12 +307,12 @@ fn finite_element_subdivision_is_opt_in_and_recovers_the_fine_grid_tracks() {
     let fine = linspace(0.0, top, 41);
     let coarse = linspace(0.0, top, 3);
     // Default: no subdivision (today's tracker), the same result as asking for none.
-    let d = campbell(&sys, &fe_opts(coarse.clone()), &|| {}).unwrap();
+    let d = campbell(&sys, &fe_opts(coarse.clone()), &|_| {}).unwrap();
     let zero = CampbellOptions {
         max_subdivisions: Some(0),
         ..fe_opts(coarse.clone())
     };
-    let z = campbell(&sys, &zero, &|| {}).unwrap();
+    let z = campbell(&sys, &zero, &|_| {}).unwrap();
     assert!(d.subdivision_speeds_rad_s.is_empty() && d.notes.is_empty());
     assert_eq!(
         serde_json::to_string(&d).unwrap(),
@@ -324,8 +324,8 @@ fn finite_element_subdivision_is_opt_in_and_recovers_the_fine_grid_tracks() {
         max_subdivisions: Some(5),
         ..fe_opts(coarse.clone())
     };
-    let s = campbell(&sys, &sub, &|| {}).unwrap();
-    let f = campbell(&sys, &fe_opts(fine.clone()), &|| {}).unwrap();
+    let s = campbell(&sys, &sub, &|_| {}).unwrap();
+    let f = campbell(&sys, &fe_opts(fine.clone()), &|_| {}).unwrap();
     assert!(!s.subdivision_speeds_rad_s.is_empty(), "{:?}", s.notes);
     assert!(s.notes.iter().any(|n| n.contains("extra speeds")));
     same_tracks_at_the_coarse_speeds(&f, &s);
@@ -335,7 +335,7 @@ fn finite_element_subdivision_is_opt_in_and_recovers_the_fine_grid_tracks() {
 fn finite_element_options_are_checked_with_the_option_named() {
     let sys = friswell();
     let speeds = vec![0.0, 100.0];
-    let err = |o: CampbellOptions| campbell(&sys, &o, &|| {}).unwrap_err().to_string();
+    let err = |o: CampbellOptions| campbell(&sys, &o, &|_| {}).unwrap_err().to_string();
     for o in [0.0, -1.0, f64::NAN, f64::INFINITY] {
         let e = err(CampbellOptions {
             orders: vec![1.0, o],
@@ -373,7 +373,7 @@ fn json_keeps_each_forms_fields_and_adds_only_those_with_a_value() {
     let fe = campbell(
         &sys,
         &fe_opts(linspace(0.0, rpm_to_rad_s(4000.0), 11)),
-        &|| {},
+        &|_| {},
     )
     .unwrap();
     let v = serde_json::to_value(&fe).unwrap();
@@ -483,7 +483,7 @@ fn api684_marks_heavily_damped_and_unexcitable_crossings_of_the_compressor() {
         orders: vec![1.0, 2.0, 3.0],
         ..Default::default()
     };
-    let c = campbell(&sys, &o, &|| {}).unwrap();
+    let c = campbell(&sys, &o, &|_| {}).unwrap();
     let af = |ld: f64| {
         let zeta = ld / (4.0 * std::f64::consts::PI.powi(2) + ld * ld).sqrt();
         1.0 / (2.0 * zeta)

@@ -192,7 +192,7 @@ fn critical_speed_map_agrees_with_campbell_crossing() {
             n_modes: 6,
             ..Default::default()
         },
-        &|| {},
+        &|_| {},
     )
     .unwrap();
     let fwd: Vec<f64> = c

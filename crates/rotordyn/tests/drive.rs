@@ -375,10 +375,10 @@ fn a_run_up_of_a_rotor_free_in_torsion_is_refused() {
         method: Method::Hht(hht_opts()),
         ..Default::default()
     };
-    let e = run_with(&Rotor::assemble(&m).unwrap(), vec![], &t, &mut |_| {}).unwrap_err();
+    let e = run_with(&Rotor::assemble(&m).unwrap(), vec![], &t, &|_| {}).unwrap_err();
     assert!(e.to_string().contains("[[drive]]"), "{e}");
     let mb = model(&rotor(true, BLADES));
-    let e = run_with(&Rotor::assemble(&mb).unwrap(), vec![], &t, &mut |_| {}).unwrap_err();
+    let e = run_with(&Rotor::assemble(&mb).unwrap(), vec![], &t, &|_| {}).unwrap_err();
     assert!(e.to_string().contains("[[drive]]"), "{e}");
     // At constant speed, or with torsion off, no drive is needed.
     let constant = FeOptions {

@@ -238,7 +238,7 @@ fn campbell_lists_the_disk_critical_speed() {
         ..Default::default()
     };
     let speeds: Vec<f64> = (0..=12).map(|i| i as f64 * 0.1 * wc).collect();
-    let r = campbell(&sys, &opts.over(&speeds), &|| {}).unwrap();
+    let r = campbell(&sys, &opts.over(&speeds), &|_| {}).unwrap();
     assert_eq!(
         r.disk_critical_speeds.len(),
         1,
@@ -252,7 +252,7 @@ fn campbell_lists_the_disk_critical_speed() {
         "{} vs {wc}",
         c.speed_rad_s
     );
-    let short = campbell(&sys, &opts.over(&speeds[..5]), &|| {}).unwrap();
+    let short = campbell(&sys, &opts.over(&speeds[..5]), &|_| {}).unwrap();
     assert!(short.disk_critical_speeds.is_empty());
     let lowest_disk = |w: f64| {
         modal(

@@ -69,7 +69,7 @@ fn campbell_tracks_and_first_critical_speed() {
         n_modes: 6,
         ..Default::default()
     };
-    let c = campbell(&sys, &opts.over(&speeds), &|| {}).unwrap();
+    let c = campbell(&sys, &opts.over(&speeds), &|_| {}).unwrap();
     // Every track ends on a distinct mode of a direct modal solve at the last speed.
     let direct = modal(&sys, &ModalOptions::default().at(rpm_to_rad_s(4000.0))).unwrap();
     let mut ends: Vec<f64> = c

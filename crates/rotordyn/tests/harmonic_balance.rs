@@ -331,7 +331,7 @@ mod fe {
                     nodes: vec![3, 6],
                     ..Default::default()
                 },
-                &mut |_| {},
+                &|_| {},
             )
             .unwrap();
             let len = run.result.len();

@@ -288,7 +288,7 @@ fn branch_switching_at_the_period_doubling_follows_the_period_two_orbits() {
             nodes: vec![0],
             ..Default::default()
         },
-        &mut |_| {},
+        &|_| {},
     )
     .unwrap();
     let q = run.result.q_column(run.channels[0].x);

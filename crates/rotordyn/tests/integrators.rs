@@ -402,7 +402,7 @@ fn steady_state_equals_linear_unbalance_response() {
             phase_deg: -100.0,
         },
     ];
-    let x = unbalance_vectors(&sys, &unb, &[w], &|| {})
+    let x = unbalance_vectors(&sys, &unb, &[w], &|_| {})
         .unwrap()
         .remove(0);
     // Start on the steady orbit: q = Re X, v = Re(iΩX); the response must stay on it.

@@ -56,7 +56,7 @@ fn sweep(sys: &RotorSystem, from: f64, to: f64, secs: f64) -> TransientPost {
         model: Box::new(rotor().0),
         sys: sys.clone(),
     };
-    let run = run_with(&rotor, vec![], &opts, &mut |_| {}).unwrap();
+    let run = run_with(&rotor, vec![], &opts, &|_| {}).unwrap();
     summarize(&run, &PostOptions::default()).unwrap()
 }
 

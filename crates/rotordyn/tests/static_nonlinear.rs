@@ -208,7 +208,7 @@ fn gravity_transient_on_ball_bearings_starts_at_the_static_equilibrium() {
         signals: vec![SignalSpec::Forces],
         ..Default::default()
     };
-    let r = run(&rotor, &opts, &mut |_| {}).unwrap();
+    let r = run(&rotor, &opts, &|_| {}).unwrap();
     let res = &r.result;
     let cols = res.dofs.len();
     let sag0 = st.nodes[0].y_m;

@@ -529,7 +529,7 @@ fn transient_analysis_runs_sdirk_on_the_lumped_model() {
             method,
             ..Default::default()
         };
-        run_with(&rotor, vec![], &o, &mut |_| {}).unwrap()
+        run_with(&rotor, vec![], &o, &|_| {}).unwrap()
     };
     let rs = run(Method::Sdirk(SdirkOptions {
         step: StepControl {

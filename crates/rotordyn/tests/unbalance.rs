@@ -235,7 +235,7 @@ fn friswell_peak_is_at_the_damped_critical_speed() {
             n_modes: 6,
             ..Default::default()
         },
-        &|| {},
+        &|_| {},
     )
     .unwrap();
     let crit = c
@@ -315,7 +315,9 @@ fn band_solve_equals_dense_solve() {
         },
     ];
     let w = 237.3;
-    let band = unbalance_vectors(&sys, &u, &[w], &|| {}).unwrap().remove(0);
+    let band = unbalance_vectors(&sys, &u, &[w], &|_| {})
+        .unwrap()
+        .remove(0);
     assert_close(&band, &dense_solve(&sys, &u, w), "friswell");
     // ROSS compressor: speed-dependent bearings and seals, support nodes.
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/ross");
@@ -327,7 +329,9 @@ fn band_solve_equals_dense_solve() {
         phase_deg: 10.0,
     }];
     let w = 731.9;
-    let band = unbalance_vectors(&sys, &u, &[w], &|| {}).unwrap().remove(0);
+    let band = unbalance_vectors(&sys, &u, &[w], &|_| {})
+        .unwrap()
+        .remove(0);
     assert_close(&band, &dense_solve(&sys, &u, w), "compressor");
 }
 
@@ -345,17 +349,17 @@ fn superposition_and_phase_rotation() {
         phase_deg: 0.0,
     };
     let w = [150.0];
-    let a = unbalance_vectors(&sys, &[u1], &w, &|| {})
+    let a = unbalance_vectors(&sys, &[u1], &w, &|_| {})
         .unwrap()
         .remove(0);
-    let b = unbalance_vectors(&sys, &[u2], &w, &|| {})
+    let b = unbalance_vectors(&sys, &[u2], &w, &|_| {})
         .unwrap()
         .remove(0);
     let u2r = Unbalance {
         phase_deg: 60.0,
         ..u2
     };
-    let ab = unbalance_vectors(&sys, &[u1, u2r], &w, &|| {})
+    let ab = unbalance_vectors(&sys, &[u1, u2r], &w, &|_| {})
         .unwrap()
         .remove(0);
     let rot = c64::from_polar(1.0, 60f64.to_radians());

@@ -21,7 +21,7 @@ fn compare(model: &Model, reference: &Value) -> Vec<(usize, usize, c64, c64)> {
         phase_deg: u["phase_rad"].as_f64().unwrap().to_degrees(),
     };
     let speeds = floats(&reference["speeds_rad_s"]);
-    let xs = unbalance_vectors(&sys, &[ub], &speeds, &|| {}).unwrap();
+    let xs = unbalance_vectors(&sys, &[ub], &speeds, &|_| {}).unwrap();
     let mut out = vec![];
     for n in reference["nodes"].as_array().unwrap() {
         let node = n["node"].as_u64().unwrap() as usize;

@@ -35,7 +35,7 @@ use crate::error::{Error, Result};
 /// A system whose Campbell diagram [`campbell`] draws: a [`Rotor`] in any form, or an
 /// assembled finite-element or bladed system.
 pub trait CampbellSystem {
-    /// The Campbell diagram over `opts.speeds_rad_s`, calling `progress` after each speed.
+    /// The Campbell diagram over `opts.speeds_rad_s`; `progress` receives the fraction of the grid solved.
     fn campbell_diagram(
         &self,
         opts: &CampbellOptions,
@@ -146,11 +146,12 @@ fn run<W: Sweep>(
     let mut mo = opts.modal.clone();
     mo.n_modes = Some(nt + tune.extra_modes);
     let sweep = make(mo)?;
+    let done = crate::analysis::progress::Counter::new(speeds.len(), progress);
     let results: Vec<ModalResult> = speeds
         .par_iter()
         .map(|&s| {
             let r = sweep.result(s);
-            progress();
+            done.tick();
             r
         })
         .collect::<Result<_>>()?;

@@ -10,6 +10,7 @@ pub mod disk_modal;
 pub mod floquet;
 pub mod hb;
 pub mod modal;
+pub mod progress;
 mod reduced_cache;
 pub mod signal;
 pub mod solver;
@@ -23,8 +24,10 @@ pub mod ucs;
 pub mod unbalance;
 pub mod whirl;
 
+pub use progress::Progress;
+
 pub use campbell::{
-    campbell, CampbellOptions, CampbellResult, CampbellSystem, CriticalSpeed, Progress, Track,
+    campbell, CampbellOptions, CampbellResult, CampbellSystem, CriticalSpeed, Track,
 };
 pub use modal::{modal, ModalOptions, ModalResult, ModalSystem, Mode, ModeKind, Whirl};
 pub use ucs::{ucs, UcsMap, UcsOptions, UcsResult};

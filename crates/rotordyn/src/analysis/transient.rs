@@ -216,7 +216,7 @@ pub fn output_times(
 pub fn run(
     rotor: &Rotor,
     opts: &TransientOptions,
-    progress: &mut dyn FnMut(f64),
+    progress: &crate::analysis::Progress<'_>,
 ) -> Result<TransientRun> {
     let p = prepare(rotor, None, opts)?;
     finish(p, opts, progress)
@@ -229,7 +229,7 @@ pub fn run_with(
     rotor: &Rotor,
     nl: Vec<Box<dyn NonlinearElement>>,
     opts: &TransientOptions,
-    progress: &mut dyn FnMut(f64),
+    progress: &crate::analysis::Progress<'_>,
 ) -> Result<TransientRun> {
     let p = prepare(rotor, Some(nl), opts)?;
     finish(p, opts, progress)
@@ -342,7 +342,7 @@ pub fn prepare<'a>(
 fn finish(
     p: Prepared<'_>,
     opts: &TransientOptions,
-    progress: &mut dyn FnMut(f64),
+    progress: &crate::analysis::Progress<'_>,
 ) -> Result<TransientRun> {
     let times = output_times(&opts.speed, opts.duration, opts.samples_per_rev)?;
     let Prepared {
@@ -405,7 +405,7 @@ pub fn integrate_chunked(
     times: &[f64],
     record: Vec<usize>,
     method: &Method,
-    progress: &mut dyn FnMut(f64),
+    progress: &crate::analysis::Progress<'_>,
 ) -> Result<TransientResult> {
     Ok(integrate_chunks(sys, q0, v0, times, record, method, progress)?.0)
 }
@@ -418,7 +418,7 @@ fn integrate_chunks(
     times: &[f64],
     record: Vec<usize>,
     method: &Method,
-    progress: &mut dyn FnMut(f64),
+    progress: &crate::analysis::Progress<'_>,
 ) -> Result<(TransientResult, Vec<f64>, Vec<f64>)> {
     let n = sys.dim();
     if let Some(&bad) = record.iter().find(|&&d| d >= n) {

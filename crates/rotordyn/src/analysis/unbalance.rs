@@ -207,12 +207,13 @@ fn force(n: usize, at: &[([usize; 2], Unbalance)], speed: f64) -> Vec<c64> {
     f
 }
 
-/// Complex response vectors (global DOF order) to the unbalances at each speed.
+/// Complex response vectors (global DOF order) to the unbalances at each speed; `progress`
+/// receives the fraction of the speeds solved.
 pub fn unbalance_vectors(
     sys: &RotorSystem,
     unbalances: &[Unbalance],
     speeds: &[f64],
-    tick: &(dyn Fn() + Sync),
+    progress: &crate::analysis::Progress<'_>,
 ) -> Result<Vec<Vec<c64>>> {
     if unbalances.is_empty() {
         return Err(Error::Argument(
@@ -253,6 +254,7 @@ pub fn unbalance_vectors(
     let keep = DynamicStiffness::coupled_to(sys, &seeds)?;
     let ds = DynamicStiffness::restricted(sys, &keep)?;
     let n = sys.n();
+    let done = crate::analysis::progress::Counter::new(speeds.len(), progress);
     speeds
         .par_iter()
         .map_init(
@@ -268,7 +270,7 @@ pub fn unbalance_vectors(
                         x[g] = v;
                     }
                 }
-                tick();
+                done.tick();
                 Ok(x)
             },
         )
@@ -277,14 +279,14 @@ pub fn unbalance_vectors(
 
 /// Steady-state synchronous unbalance response over `opts.speeds`.
 pub fn unbalance_response(sys: &RotorSystem, opts: &UnbalanceOptions) -> Result<UnbalanceResult> {
-    unbalance_response_with_progress(sys, opts, &|| {})
+    unbalance_response_with_progress(sys, opts, &|_| {})
 }
 
-/// [`unbalance_response`], calling `tick` after each speed is solved (for progress bars).
+/// [`unbalance_response`]; `progress` receives the fraction of the speeds solved.
 pub fn unbalance_response_with_progress(
     sys: &RotorSystem,
     opts: &UnbalanceOptions,
-    tick: &(dyn Fn() + Sync),
+    progress: &crate::analysis::Progress<'_>,
 ) -> Result<UnbalanceResult> {
     for u in &opts.unbalances {
         lateral_dofs(sys, u.node, "unbalance")?;
@@ -302,7 +304,7 @@ pub fn unbalance_response_with_progress(
             s >= 0.0,
         )?;
     }
-    let xs = unbalance_vectors(sys, &opts.unbalances, &opts.speeds, tick)?;
+    let xs = unbalance_vectors(sys, &opts.unbalances, &opts.speeds, progress)?;
     let probes = opts
         .probes
         .iter()
@@ -363,7 +365,7 @@ pub fn deflected_shape(
     unbalances: &[Unbalance],
     speed: f64,
 ) -> Result<DeflectedShape> {
-    let x = unbalance_vectors(sys, unbalances, &[speed], &|| {})?.remove(0);
+    let x = unbalance_vectors(sys, unbalances, &[speed], &|_| {})?.remove(0);
     let mut s = DeflectedShape {
         speed_rad_s: speed,
         nodes: vec![],

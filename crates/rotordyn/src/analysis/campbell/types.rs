@@ -7,8 +7,7 @@ use serde::{Serialize, Serializer};
 use crate::analysis::disk_modal::DiskCriticalSpeed;
 use crate::analysis::modal::{BladedMethod, Coupling, Frame, ModalOptions, ModeKind, Whirl};
 
-/// Progress callback of a Campbell sweep: called once after each grid speed is solved.
-pub type Progress<'a> = dyn Fn() + Sync + 'a;
+pub use crate::analysis::progress::Progress;
 
 /// Options of [`super::campbell`].
 #[derive(Debug, Clone)]

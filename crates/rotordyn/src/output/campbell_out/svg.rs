@@ -307,7 +307,7 @@ mod tests {
             refine: false,
             ..Default::default()
         };
-        let c = campbell(&sys, &opts, &|| {}).unwrap();
+        let c = campbell(&sys, &opts, &|_| {}).unwrap();
         let csvg = campbell_svg(&c, &opts.orders, SpeedAxis::Rpm);
         check_xml(&csvg).unwrap();
         assert!(csvg.contains(">forward</text>") && csvg.contains(">backward</text>"));
