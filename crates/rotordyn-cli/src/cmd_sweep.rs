@@ -142,12 +142,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
     let opts = SweepOptions {
         speeds,
         directions: directions(&a.direction)?,
-        method: method(
-            &a.method,
-            a.rtol,
-            a.atol,
-            crate::cmd_transient::stiff_modes(&rotor),
-        )?,
+        method: method(&a.method, a.rtol, a.atol, rotor.has_stiff_modes())?,
         discard_revs: a.discard_revs,
         revs: a.revs,
         samples_per_rev: a.samples_per_rev,

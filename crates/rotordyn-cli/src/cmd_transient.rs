@@ -251,12 +251,6 @@ fn absolute_tolerance(a: &TransientArgs, rotor: &Rotor) -> Result<(f64, String)>
     })
 }
 
-/// The rotor has stiff modes an explicit integrator would have to resolve (blades, the
-/// ring modes of flexible disks): `--method auto` then takes HHT-α.
-pub fn stiff_modes(rotor: &rotordyn::assembly::Rotor) -> bool {
-    rotor.has_stiff_modes()
-}
-
 /// Velocity tolerance per unit displacement tolerance, 1/s, of the implicit ESDIRK: the
 /// output's Nyquist frequency π/Δt (Δt = one revolution at the top speed / --samples-per-rev),
 /// at least 1000 rad/s. A displacement error atol at any frequency the output resolves has
@@ -391,7 +385,7 @@ pub fn run(a: &TransientArgs) -> Result<()> {
     let method = method(
         a,
         duration,
-        stiff_modes(&rotor),
+        rotor.has_stiff_modes(),
         atol,
         speed.max_speed(duration),
     )?;

@@ -17,8 +17,9 @@ fn sci(v: f64) -> String {
     format!("{v:.4e}")
 }
 
-/// Column name of a channel: its label with spaces as `_`, then its unit.
-fn column(label: &str, unit: &str) -> String {
+/// Column name of a channel (in `signals.csv`, and the stem of its SVG file names): its label
+/// with spaces as `_`, then its unit.
+pub fn column(label: &str, unit: &str) -> String {
     let stem: String = label
         .chars()
         .map(|c| match c {
@@ -125,11 +126,6 @@ pub fn write_signal_spectra_csv(path: &Path, post: &TransientPost) -> Result<()>
         }
     }
     super::atomic::finish_csv(w, path)
-}
-
-/// File-name stem of a channel (its CSV column): `signal_<stem>.svg`, `signal_spectrum_<stem>.svg`.
-pub fn file_stem(label: &str, unit: &str) -> String {
-    column(label, unit)
 }
 
 /// Axis range of `values` with a 5 % margin (a constant signal gets ±1 % of its size, or ±1).

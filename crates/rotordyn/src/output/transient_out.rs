@@ -436,7 +436,7 @@ pub fn write_transient(
     names.push("poincare.csv".into());
     let steady_from = post.summary.steady_from_s;
     for (k, (sig, spec)) in run.signals.iter().zip(&post.signal_spectra).enumerate() {
-        let stem = super::signals_out::file_stem(&sig.label, &sig.unit);
+        let stem = super::signals_out::column(&sig.label, &sig.unit);
         let text = super::signals_out::signal_svg(run, k, steady_from);
         super::atomic::write(&dir.join(format!("signal_{stem}.svg")), text.as_bytes())?;
         names.push(format!("signal_{stem}.svg"));
